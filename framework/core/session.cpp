@@ -1,0 +1,57 @@
+#include "framework/core/session.h"
+
+#include "framework/shader/compiler.h"
+#include "framework/shader/templates.h"
+#include "framework/vk/check.h"
+#include "framework/vk/validation.h"
+
+namespace ser {
+
+Device& Session::device(const FeatureSet& features) {
+  if (!device_ || !(device_->features() == features)) {
+    shared_.clear();
+    device_.reset();
+    device_ = std::make_unique<Device>(info_, features);
+  }
+  return *device_;
+}
+
+namespace {
+
+Result runGuarded(Session& session, const Case& c) {
+  try {
+    return c.run(session);
+  } catch (const NotSupportedError& e) {
+    return Result::notSupported(e.what());
+  } catch (const GpuTimeoutError& e) {
+    return {Status::Timeout, e.what()};
+  } catch (const VulkanError& e) {
+    if (e.result == VK_ERROR_DEVICE_LOST) return {Status::Crash, std::string("device lost: ") + e.what()};
+    return Result::fail(e.what());
+  } catch (const ShaderError& e) {
+    return Result::fail(e.what());
+  } catch (const TemplateError& e) {
+    return Result::fail(std::string("shader template: ") + e.what());
+  } catch (const std::exception& e) {
+    return Result::fail(std::string("unexpected error: ") + e.what());
+  }
+}
+
+}  // namespace
+
+Result runCase(Session& session, const Case& c) {
+  if (auto reason = session.info().unsupportedReason(c.features)) return Result::notSupported(*reason);
+  if (c.supported)
+    if (auto reason = c.supported(session.info())) return Result::notSupported(*reason);
+  ValidationLog::get().takeErrors();  // messages from before this case belong to no case
+  Result result = runGuarded(session, c);
+  const auto errors = ValidationLog::get().takeErrors();
+  if (!errors.empty() && !isFailure(result.status)) {
+    std::string message = std::to_string(errors.size()) + " validation error(s); first: " + errors.front();
+    if (!result.message.empty()) message += "\n(case reported: " + std::string(statusName(result.status)) + ": " + result.message + ")";
+    result = Result::fail(message);
+  }
+  return result;
+}
+
+}  // namespace ser

@@ -1,0 +1,41 @@
+// Case statuses, as the Vulkan CTS defines them, plus the two the isolating runner records.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace ser {
+
+enum class Status {
+  Pass,
+  Fail,
+  NotSupported,          // the device lacks an extension, feature or limit the case needs (never a failure)
+  QualityWarning,        // correct, but worse than it should be (e.g. a reorder that changes nothing)
+  CompatibilityWarning,  // correct, but differs from what other drivers and applications rely on
+  Crash,                 // the process died while running the case
+  Timeout,               // the case made no progress within the time limit
+};
+
+inline constexpr Status kAllStatuses[] = {Status::Pass,           Status::Fail,
+                                          Status::NotSupported,   Status::QualityWarning,
+                                          Status::CompatibilityWarning, Status::Crash,
+                                          Status::Timeout};
+
+std::string_view statusName(Status status);
+std::optional<Status> parseStatus(std::string_view name);
+// A status a driver team would act on: Fail, Crash, Timeout.
+bool isFailure(Status status);
+
+struct Result {
+  Status status = Status::Pass;
+  std::string message;
+
+  static Result pass(std::string message = {}) { return {Status::Pass, std::move(message)}; }
+  static Result fail(std::string message) { return {Status::Fail, std::move(message)}; }
+  static Result notSupported(std::string reason) { return {Status::NotSupported, std::move(reason)}; }
+  static Result qualityWarning(std::string m) { return {Status::QualityWarning, std::move(m)}; }
+  static Result compatibilityWarning(std::string m) { return {Status::CompatibilityWarning, std::move(m)}; }
+};
+
+}  // namespace ser

@@ -1,0 +1,203 @@
+#include "framework/shader/compiler.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+
+#include <glslang/Public/ResourceLimits.h>
+#include <glslang/Public/ShaderLang.h>
+#include <glslang/SPIRV/GlslangToSpv.h>
+#include <glslang/build_info.h>
+#include <spirv-tools/libspirv.hpp>
+#include <unistd.h>
+#include <xxhash.h>
+
+#include "framework/shader/templates.h"
+
+namespace ser {
+
+namespace {
+
+std::mutex gMutex;
+ShaderCacheStats gStats;
+
+EShLanguage language(VkShaderStageFlagBits stage) {
+  switch (stage) {
+    case VK_SHADER_STAGE_RAYGEN_BIT_KHR: return EShLangRayGen;
+    case VK_SHADER_STAGE_MISS_BIT_KHR: return EShLangMiss;
+    case VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR: return EShLangClosestHit;
+    case VK_SHADER_STAGE_ANY_HIT_BIT_KHR: return EShLangAnyHit;
+    case VK_SHADER_STAGE_INTERSECTION_BIT_KHR: return EShLangIntersect;
+    case VK_SHADER_STAGE_CALLABLE_BIT_KHR: return EShLangCallable;
+    case VK_SHADER_STAGE_COMPUTE_BIT: return EShLangCompute;
+    default: throw ShaderError("unsupported shader stage " + std::to_string(stage));
+  }
+}
+
+// #include "x.glsl" resolves against the embedded shaders/ folder.
+class EmbeddedIncluder : public glslang::TShader::Includer {
+ public:
+  IncludeResult* includeLocal(const char* header, const char*, size_t) override { return find(header); }
+  IncludeResult* includeSystem(const char* header, const char*, size_t) override { return find(header); }
+  void releaseInclude(IncludeResult* result) override { delete result; }
+
+ private:
+  IncludeResult* find(const char* header) {
+    const auto& files = embeddedShaders();
+    auto it = files.find(header);
+    if (it == files.end()) return nullptr;
+    return new IncludeResult(header, it->second.data(), it->second.size(), nullptr);
+  }
+};
+
+void initGlslang() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    glslang::InitializeProcess();
+    std::atexit([] { glslang::FinalizeProcess(); });
+  });
+}
+
+// Everything that decides the output: compiler version, target, stage, source and every includable file.
+std::string cacheKey(std::string_view source, VkShaderStageFlagBits stage) {
+  static const XXH128_hash_t includes = [] {
+    XXH3_state_t* s = XXH3_createState();
+    XXH3_128bits_reset(s);
+    for (const auto& [name, text] : embeddedShaders()) {
+      XXH3_128bits_update(s, name.data(), name.size());
+      XXH3_128bits_update(s, text.data(), text.size());
+    }
+    XXH128_hash_t h = XXH3_128bits_digest(s);
+    XXH3_freeState(s);
+    return h;
+  }();
+  std::ostringstream prefix;
+  prefix << "glslang " << GLSLANG_VERSION_MAJOR << "." << GLSLANG_VERSION_MINOR << "." << GLSLANG_VERSION_PATCH
+         << " vulkan1.2 spv1.4 stage " << stage << " includes " << includes.high64 << includes.low64 << "\n";
+  std::string all = prefix.str();
+  all += source;
+  XXH128_hash_t h = XXH3_128bits(all.data(), all.size());
+  char hex[33];
+  std::snprintf(hex, sizeof hex, "%016llx%016llx", static_cast<unsigned long long>(h.high64),
+                static_cast<unsigned long long>(h.low64));
+  return hex;
+}
+
+bool readCache(const std::string& path, std::vector<uint32_t>& spirv) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return false;
+  const auto bytes = static_cast<size_t>(in.tellg());
+  if (bytes == 0 || bytes % 4) return false;
+  spirv.resize(bytes / 4);
+  in.seekg(0);
+  return static_cast<bool>(in.read(reinterpret_cast<char*>(spirv.data()), bytes));
+}
+
+void writeCache(const std::string& path, const std::vector<uint32_t>& spirv) {
+  std::error_code ec;
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
+  // Written under a private name and renamed, so a parallel run never reads half a module.
+  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(spirv.data()), spirv.size() * 4);
+    if (!out) return;
+  }
+  std::filesystem::rename(tmp, path, ec);
+}
+
+std::vector<uint32_t> compileUncached(std::string_view source, VkShaderStageFlagBits stage, std::string_view name) {
+  initGlslang();
+  const EShLanguage lang = language(stage);
+  glslang::TShader shader(lang);
+  const char* text = source.data();
+  const int length = static_cast<int>(source.size());
+  const std::string nameStr(name);
+  const char* names = nameStr.c_str();
+  shader.setStringsWithLengthsAndNames(&text, &length, &names, 1);
+  shader.setEnvInput(glslang::EShSourceGlsl, lang, glslang::EShClientVulkan, 100);
+  shader.setEnvClient(glslang::EShClientVulkan, glslang::EShTargetVulkan_1_2);
+  // Ray tracing needs SPIR-V 1.4 (SPV_KHR_ray_tracing); Vulkan 1.2 consumes it.
+  shader.setEnvTarget(glslang::EShTargetSpv, glslang::EShTargetSpv_1_4);
+  const auto messages = static_cast<EShMessages>(EShMsgSpvRules | EShMsgVulkanRules);
+  EmbeddedIncluder includer;
+  if (!shader.parse(GetDefaultResources(), 460, false, messages, includer))
+    throw ShaderError("glslang could not compile " + nameStr + ":\n" + shader.getInfoLog() + "--- source of " +
+                      nameStr + " ---\n" + numberLines(source));
+  glslang::TProgram program;
+  program.addShader(&shader);
+  if (!program.link(messages))
+    throw ShaderError("glslang could not link " + nameStr + ":\n" + program.getInfoLog() + "--- source of " +
+                      nameStr + " ---\n" + numberLines(source));
+  std::vector<uint32_t> spirv;
+  spv::SpvBuildLogger logger;
+  glslang::SpvOptions options;
+  glslang::GlslangToSpv(*program.getIntermediate(lang), spirv, &logger, &options);
+  try {
+    validateSpirv(spirv, name);
+  } catch (const ShaderError& e) {
+    throw ShaderError(std::string(e.what()) + "--- source of " + nameStr + " ---\n" + numberLines(source));
+  }
+  return spirv;
+}
+
+}  // namespace
+
+std::string numberLines(std::string_view source) {
+  std::ostringstream out;
+  size_t line = 1, pos = 0;
+  while (pos <= source.size()) {
+    size_t end = source.find('\n', pos);
+    if (end == std::string_view::npos) end = source.size();
+    char prefix[16];
+    std::snprintf(prefix, sizeof prefix, "%5zu: ", line++);
+    out << prefix << source.substr(pos, end - pos) << "\n";
+    pos = end + 1;
+  }
+  return out.str();
+}
+
+void validateSpirv(const std::vector<uint32_t>& spirv, std::string_view name) {
+  spvtools::SpirvTools tools(SPV_ENV_VULKAN_1_2);
+  std::string errors;
+  tools.SetMessageConsumer([&](spv_message_level_t, const char*, const spv_position_t& pos, const char* msg) {
+    errors += "  word " + std::to_string(pos.index) + ": " + msg + "\n";
+  });
+  spvtools::ValidatorOptions options;
+  options.SetScalarBlockLayout(true);
+  if (!tools.Validate(spirv.data(), spirv.size(), options))
+    throw ShaderError("spirv-val rejects the SPIR-V of " + std::string(name) + ":\n" + errors);
+}
+
+std::string shaderCacheDir() {
+  if (const char* dir = std::getenv("SER_SHADER_CACHE")) return std::string(dir) == "off" ? "" : dir;
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME")) return std::string(xdg) + "/ser-suite/spirv";
+  if (const char* home = std::getenv("HOME")) return std::string(home) + "/.cache/ser-suite/spirv";
+  return "";
+}
+
+std::vector<uint32_t> compileGlsl(std::string_view source, VkShaderStageFlagBits stage, std::string_view name) {
+  static const std::string dir = shaderCacheDir();
+  const std::string path = dir.empty() ? "" : dir + "/" + cacheKey(source, stage) + ".spv";
+  std::vector<uint32_t> spirv;
+  if (!path.empty() && readCache(path, spirv)) {
+    std::lock_guard lock(gMutex);
+    ++gStats.hits;
+    return spirv;
+  }
+  spirv = compileUncached(source, stage, name);
+  if (!path.empty()) writeCache(path, spirv);  // only modules that passed spirv-val are cached
+  std::lock_guard lock(gMutex);
+  ++gStats.misses;
+  return spirv;
+}
+
+ShaderCacheStats shaderCacheStats() {
+  std::lock_guard lock(gMutex);
+  return gStats;
+}
+
+}  // namespace ser

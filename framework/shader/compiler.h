@@ -1,0 +1,38 @@
+// GLSL -> SPIR-V through the glslang library, validated by spirv-val (SPIRV-Tools) before any driver sees
+// it, with an on-disk cache keyed by a hash of everything that determines the output.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <volk.h>
+
+namespace ser {
+
+// A compile or validation error. what() holds the compiler's log and the source with line numbers.
+struct ShaderError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// `name` identifies the shader in messages. #include "file" resolves against shaders/ (embedded).
+std::vector<uint32_t> compileGlsl(std::string_view source, VkShaderStageFlagBits stage, std::string_view name);
+
+// Runs spirv-val (Vulkan 1.2 environment, scalar block layout) and throws ShaderError with its message.
+void validateSpirv(const std::vector<uint32_t>& spirv, std::string_view name);
+
+// The source with right-aligned line numbers, as compile errors print it.
+std::string numberLines(std::string_view source);
+
+struct ShaderCacheStats {
+  size_t hits = 0;
+  size_t misses = 0;
+};
+ShaderCacheStats shaderCacheStats();
+// Where the cache lives: $SER_SHADER_CACHE, else $XDG_CACHE_HOME/ser-suite/spirv, else
+// ~/.cache/ser-suite/spirv. SER_SHADER_CACHE=off disables it.
+std::string shaderCacheDir();
+
+}  // namespace ser

@@ -1,0 +1,52 @@
+// The one descriptor layout every suite shader uses: set 0, a TLAS and storage buffers at the bindings a
+// case chooses, visible to every ray tracing stage; plus the pipeline layout built on it.
+#pragma once
+
+#include <vector>
+
+#include <volk.h>
+
+namespace ser {
+
+class Device;
+class Buffer;
+
+class Bindings {
+ public:
+  Bindings& accelerationStructure(uint32_t binding, VkAccelerationStructureKHR tlas);
+  Bindings& storageBuffer(uint32_t binding, const Buffer& buffer);
+
+ private:
+  friend class DescriptorSet;
+  struct Entry {
+    uint32_t binding;
+    VkDescriptorType type;
+    VkAccelerationStructureKHR tlas;
+    VkBuffer buffer;
+  };
+  std::vector<Entry> entries_;
+};
+
+class DescriptorSet {
+ public:
+  DescriptorSet(Device& device, const Bindings& bindings, uint32_t pushConstantBytes = 0);
+  ~DescriptorSet();
+  DescriptorSet(const DescriptorSet&) = delete;
+  DescriptorSet& operator=(const DescriptorSet&) = delete;
+
+  VkPipelineLayout pipelineLayout() const { return pipelineLayout_; }
+  void bind(VkCommandBuffer cmd) const;
+
+ private:
+  VkDevice device_;
+  VkDescriptorSetLayout layout_ = VK_NULL_HANDLE;
+  VkPipelineLayout pipelineLayout_ = VK_NULL_HANDLE;
+  VkDescriptorPool pool_ = VK_NULL_HANDLE;
+  VkDescriptorSet set_ = VK_NULL_HANDLE;
+};
+
+inline constexpr VkShaderStageFlags kRayTracingStages =
+    VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_MISS_BIT_KHR | VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR |
+    VK_SHADER_STAGE_ANY_HIT_BIT_KHR | VK_SHADER_STAGE_INTERSECTION_BIT_KHR | VK_SHADER_STAGE_CALLABLE_BIT_KHR;
+
+}  // namespace ser

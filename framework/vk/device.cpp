@@ -1,0 +1,144 @@
+#include "framework/vk/device.h"
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include "framework/vk/check.h"
+
+namespace ser {
+
+namespace {
+
+uint32_t findComputeQueue(VkPhysicalDevice physical) {
+  uint32_t count = 0;
+  vkGetPhysicalDeviceQueueFamilyProperties(physical, &count, nullptr);
+  std::vector<VkQueueFamilyProperties> families(count);
+  vkGetPhysicalDeviceQueueFamilyProperties(physical, &count, families.data());
+  for (uint32_t i = 0; i < count; ++i)
+    if (families[i].queueFlags & VK_QUEUE_COMPUTE_BIT) return i;
+  throw NotSupportedError("the device has no compute queue");
+}
+
+}  // namespace
+
+Device::Device(const DeviceInfo& info, FeatureSet features) : info_(info), features_(features) {
+  if (auto reason = info.unsupportedReason(features)) throw NotSupportedError(*reason);
+
+  std::set<std::string> names;
+  for (Feature f : features.list())
+    for (const char* e : featureExtensions(f)) names.insert(e);
+  std::vector<const char*> extensions;
+  for (const std::string& n : names) extensions.push_back(n.c_str());
+
+  // Only the structures of the features asked for are chained, so each case runs on a device with
+  // nothing enabled that it did not ask for.
+  VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+  VkPhysicalDeviceVulkan12Features v12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+  VkPhysicalDeviceAccelerationStructureFeaturesKHR as{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ACCELERATION_STRUCTURE_FEATURES_KHR};
+  VkPhysicalDeviceRayTracingPipelineFeaturesKHR rt{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_PIPELINE_FEATURES_KHR};
+  VkPhysicalDeviceRayQueryFeaturesKHR rq{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_QUERY_FEATURES_KHR};
+  VkPhysicalDeviceRayTracingInvocationReorderFeaturesEXT serExt{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_INVOCATION_REORDER_FEATURES_EXT};
+  VkPhysicalDeviceRayTracingInvocationReorderFeaturesNV serNv{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_INVOCATION_REORDER_FEATURES_NV};
+  VkPhysicalDeviceRayTracingPositionFetchFeaturesKHR pf{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_POSITION_FETCH_FEATURES_KHR};
+  VkPhysicalDeviceRayTracingMotionBlurFeaturesNV mb{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_MOTION_BLUR_FEATURES_NV};
+  void** tail = &f2.pNext;
+  auto link = [&](auto& s) { *tail = &s; tail = &s.pNext; };
+  link(v12);
+  // Storage buffers of the suite's shaders are written with scalar layout (shared structs are checked
+  // with static_assert on the C++ side), and device addresses carry shader record reads.
+  v12.scalarBlockLayout = VK_TRUE;
+  const bool anyAs = features.has(Feature::RayTracingPipeline) || features.has(Feature::RayQuery) ||
+                     features.has(Feature::SerExt) || features.has(Feature::SerNv) ||
+                     features.has(Feature::PositionFetch) || features.has(Feature::MotionBlur);
+  if (anyAs) {
+    v12.bufferDeviceAddress = VK_TRUE;
+    as.accelerationStructure = VK_TRUE;
+    link(as);
+  }
+  if (features.has(Feature::RayTracingPipeline) || features.has(Feature::SerExt) ||
+      features.has(Feature::SerNv) || features.has(Feature::MotionBlur)) {
+    rt.rayTracingPipeline = VK_TRUE;
+    link(rt);
+  }
+  if (features.has(Feature::RayQuery)) { rq.rayQuery = VK_TRUE; link(rq); }
+  if (features.has(Feature::SerExt)) { serExt.rayTracingInvocationReorder = VK_TRUE; link(serExt); }
+  if (features.has(Feature::SerNv)) { serNv.rayTracingInvocationReorder = VK_TRUE; link(serNv); }
+  if (features.has(Feature::PositionFetch)) { pf.rayTracingPositionFetch = VK_TRUE; link(pf); }
+  if (features.has(Feature::MotionBlur)) { mb.rayTracingMotionBlur = VK_TRUE; link(mb); }
+  f2.features.shaderInt64 = features.has(Feature::ShaderInt64);
+  f2.features.shaderFloat64 = features.has(Feature::ShaderFloat64);
+
+  queueFamily_ = findComputeQueue(info.handle);
+  const float priority = 1.0f;
+  VkDeviceQueueCreateInfo queue{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+  queue.queueFamilyIndex = queueFamily_;
+  queue.queueCount = 1;
+  queue.pQueuePriorities = &priority;
+  VkDeviceCreateInfo create{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
+  create.pNext = &f2;
+  create.queueCreateInfoCount = 1;
+  create.pQueueCreateInfos = &queue;
+  create.enabledExtensionCount = static_cast<uint32_t>(extensions.size());
+  create.ppEnabledExtensionNames = extensions.data();
+  SER_VK(vkCreateDevice(info.handle, &create, nullptr, &device_));
+  // One device at a time is current: volk's global entry points dispatch straight to it.
+  volkLoadDevice(device_);
+  vkGetDeviceQueue(device_, queueFamily_, 0, &queue_);
+  vkGetPhysicalDeviceMemoryProperties(info.handle, &memory_);
+
+  VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+  pool.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
+  pool.queueFamilyIndex = queueFamily_;
+  SER_VK(vkCreateCommandPool(device_, &pool, nullptr, &pool_));
+  VkFenceCreateInfo fence{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  SER_VK(vkCreateFence(device_, &fence, nullptr, &fence_));
+}
+
+Device::~Device() {
+  if (!device_) return;
+  vkDeviceWaitIdle(device_);
+  vkDestroyFence(device_, fence_, nullptr);
+  vkDestroyCommandPool(device_, pool_, nullptr);
+  vkDestroyDevice(device_, nullptr);
+}
+
+uint32_t Device::memoryType(uint32_t typeBits, VkMemoryPropertyFlags flags) const {
+  for (uint32_t i = 0; i < memory_.memoryTypeCount; ++i)
+    if ((typeBits & (1u << i)) && (memory_.memoryTypes[i].propertyFlags & flags) == flags) return i;
+  throw NotSupportedError("no memory type with property flags " + std::to_string(flags));
+}
+
+void Device::submit(const std::function<void(VkCommandBuffer)>& record, std::chrono::milliseconds timeout) {
+  VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  alloc.commandPool = pool_;
+  alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  alloc.commandBufferCount = 1;
+  VkCommandBuffer cmd = VK_NULL_HANDLE;
+  SER_VK(vkAllocateCommandBuffers(device_, &alloc, &cmd));
+  VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  SER_VK(vkBeginCommandBuffer(cmd, &begin));
+  record(cmd);
+  SER_VK(vkEndCommandBuffer(cmd));
+  VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  submit.commandBufferCount = 1;
+  submit.pCommandBuffers = &cmd;
+  SER_VK(vkResetFences(device_, 1, &fence_));
+  SER_VK(vkQueueSubmit(queue_, 1, &submit, fence_));
+  VkResult r = vkWaitForFences(device_, 1, &fence_, VK_TRUE,
+                               static_cast<uint64_t>(std::chrono::nanoseconds(timeout).count()));
+  if (r == VK_TIMEOUT)
+    throw GpuTimeoutError("the GPU did not finish a submission within " + std::to_string(timeout.count()) +
+                          " ms");
+  if (r != VK_SUCCESS) throwVulkanError("vkWaitForFences", r, __FILE__, __LINE__);
+  vkFreeCommandBuffers(device_, pool_, 1, &cmd);
+}
+
+}  // namespace ser

@@ -1,0 +1,52 @@
+// A logical device with exactly the features one group of cases needs, its queue, and command submission
+// with a fence and a timeout.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <stdexcept>
+
+#include <volk.h>
+
+#include "framework/vk/device_info.h"
+#include "framework/vk/features.h"
+
+namespace ser {
+
+// A submission that did not finish within its timeout: the case is recorded as Timeout.
+struct GpuTimeoutError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class Device {
+ public:
+  // Throws NotSupportedError when the device lacks a feature of `features`.
+  Device(const DeviceInfo& info, FeatureSet features);
+  ~Device();
+  Device(const Device&) = delete;
+  Device& operator=(const Device&) = delete;
+
+  VkDevice handle() const { return device_; }
+  const DeviceInfo& info() const { return info_; }
+  const FeatureSet& features() const { return features_; }
+  uint32_t queueFamily() const { return queueFamily_; }
+
+  // Index of a memory type allowed by `typeBits` with `flags`; throws if there is none.
+  uint32_t memoryType(uint32_t typeBits, VkMemoryPropertyFlags flags) const;
+
+  // Records with `record` into a fresh command buffer, submits it and waits for it.
+  void submit(const std::function<void(VkCommandBuffer)>& record,
+              std::chrono::milliseconds timeout = std::chrono::seconds(60));
+
+ private:
+  const DeviceInfo& info_;
+  FeatureSet features_;
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkQueue queue_ = VK_NULL_HANDLE;
+  uint32_t queueFamily_ = 0;
+  VkCommandPool pool_ = VK_NULL_HANDLE;
+  VkFence fence_ = VK_NULL_HANDLE;
+  VkPhysicalDeviceMemoryProperties memory_{};
+};
+
+}  // namespace ser

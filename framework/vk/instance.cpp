@@ -1,0 +1,119 @@
+#include "framework/vk/instance.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cstring>
+
+#include "framework/vk/check.h"
+#include "framework/vk/validation.h"
+
+namespace ser {
+
+namespace {
+
+constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
+
+VKAPI_ATTR VkBool32 VKAPI_CALL onMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                         VkDebugUtilsMessageTypeFlagsEXT,
+                                         const VkDebugUtilsMessengerCallbackDataEXT* data, void*) {
+  std::string text = data->pMessage ? data->pMessage : "";
+  if (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT)
+    ValidationLog::get().addError(std::move(text));
+  else if (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT)
+    ValidationLog::get().addWarning(std::move(text));
+  return VK_FALSE;
+}
+
+bool hasLayer(const char* name) {
+  uint32_t count = 0;
+  vkEnumerateInstanceLayerProperties(&count, nullptr);
+  std::vector<VkLayerProperties> layers(count);
+  vkEnumerateInstanceLayerProperties(&count, layers.data());
+  return std::any_of(layers.begin(), layers.end(),
+                     [&](const VkLayerProperties& l) { return std::strcmp(l.layerName, name) == 0; });
+}
+
+bool hasInstanceExtension(const char* name) {
+  uint32_t count = 0;
+  vkEnumerateInstanceExtensionProperties(nullptr, &count, nullptr);
+  std::vector<VkExtensionProperties> exts(count);
+  vkEnumerateInstanceExtensionProperties(nullptr, &count, exts.data());
+  return std::any_of(exts.begin(), exts.end(),
+                     [&](const VkExtensionProperties& e) { return std::strcmp(e.extensionName, name) == 0; });
+}
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+}  // namespace
+
+Instance::Instance(ValidationMode validation) {
+  if (volkInitialize() != VK_SUCCESS)
+    throw NoDeviceError("no Vulkan loader found (libvulkan.so.1); install one, e.g. the libvulkan1 package");
+
+  validation_ = validation != ValidationMode::Off && hasLayer(kValidationLayer);
+  if (validation == ValidationMode::Required && !validation_)
+    throw NoDeviceError(std::string(kValidationLayer) +
+                        " is required (--validation=on) but the loader does not find it; install "
+                        "vulkan-validationlayers or set VK_ADD_LAYER_PATH");
+  const bool debugUtils = hasInstanceExtension(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+
+  VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+  app.pApplicationName = "ser-suite";
+  app.apiVersion = VK_API_VERSION_1_3;
+  std::vector<const char*> layers, extensions;
+  if (validation_) layers.push_back(kValidationLayer);
+  if (debugUtils) extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+
+  VkDebugUtilsMessengerCreateInfoEXT messenger{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+  messenger.messageSeverity =
+      VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT;
+  messenger.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
+                          VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                          VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
+  messenger.pfnUserCallback = onMessage;
+
+  VkInstanceCreateInfo info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+  info.pApplicationInfo = &app;
+  info.enabledLayerCount = static_cast<uint32_t>(layers.size());
+  info.ppEnabledLayerNames = layers.data();
+  info.enabledExtensionCount = static_cast<uint32_t>(extensions.size());
+  info.ppEnabledExtensionNames = extensions.data();
+  if (debugUtils) info.pNext = &messenger;  // also catches messages of vkCreateInstance itself
+  VkResult r = vkCreateInstance(&info, nullptr, &instance_);
+  if (r != VK_SUCCESS)
+    throw NoDeviceError("vkCreateInstance failed with " + vkResultName(r) +
+                        ": no usable Vulkan driver (check VK_DRIVER_FILES / VK_ICD_FILENAMES)");
+  volkLoadInstanceOnly(instance_);
+  if (debugUtils) SER_VK(vkCreateDebugUtilsMessengerEXT(instance_, &messenger, nullptr, &messenger_));
+
+  uint32_t count = 0;
+  vkEnumeratePhysicalDevices(instance_, &count, nullptr);
+  std::vector<VkPhysicalDevice> physical(count);
+  vkEnumeratePhysicalDevices(instance_, &count, physical.data());
+  for (uint32_t i = 0; i < count; ++i) devices_.push_back(queryDeviceInfo(physical[i], i));
+  if (devices_.empty())
+    throw NoDeviceError("the Vulkan loader found no physical device (check VK_DRIVER_FILES)");
+}
+
+Instance::~Instance() {
+  if (messenger_) vkDestroyDebugUtilsMessengerEXT(instance_, messenger_, nullptr);
+  if (instance_) vkDestroyInstance(instance_, nullptr);
+}
+
+const DeviceInfo& Instance::select(const std::string& selector) const {
+  if (selector.empty()) return devices_.front();
+  if (std::all_of(selector.begin(), selector.end(), [](unsigned char c) { return std::isdigit(c); })) {
+    size_t index = std::stoul(selector);
+    if (index < devices_.size()) return devices_[index];
+  }
+  for (const DeviceInfo& d : devices_)
+    if (lower(d.name).find(lower(selector)) != std::string::npos) return d;
+  std::string names;
+  for (const DeviceInfo& d : devices_) names += "\n  " + std::to_string(d.index) + ": " + d.name;
+  throw NoDeviceError("no Vulkan device matches --device '" + selector + "'; devices found:" + names);
+}
+
+}  // namespace ser

@@ -1,0 +1,17 @@
+// Helpers that compile GLSL templates of shaders/ into a pipeline description.
+#pragma once
+
+#include <string>
+
+#include "framework/shader/compiler.h"
+#include "framework/shader/templates.h"
+#include "framework/vk/rt_pipeline.h"
+
+namespace ser {
+
+// Compiles shaders/<file> instantiated with `subs` and adds it to `desc`; returns the module index.
+// The shader is named "<file>" (plus the substitutions) in error messages.
+uint32_t addShader(RtPipelineDesc& desc, VkShaderStageFlagBits stage, const std::string& file,
+                   const Substitutions& subs = {});
+
+}  // namespace ser

@@ -1,0 +1,13 @@
+// Exit statuses of ser-suite (README.md lists them).
+#pragma once
+
+namespace ser {
+
+inline constexpr int kExitOk = 0;        // every selected case passed, warned or was NotSupported
+inline constexpr int kExitFailures = 1;  // at least one Fail, Crash or Timeout
+inline constexpr int kExitUsage = 2;     // unknown flag or bad flag value
+inline constexpr int kExitNoDevice = 3;  // no loader, no driver, no device matching --device, no validation layer with --validation=on
+inline constexpr int kExitNoMatch = 4;   // the filter selects no case
+inline constexpr int kExitBadInput = 5;  // a malformed input file, or a results file that cannot be written
+
+}  // namespace ser
