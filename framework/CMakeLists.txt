@@ -27,5 +27,6 @@ file(GLOB SER_FRAMEWORK_TESTS CONFIGURE_DEPENDS tests/*.cpp)
 if(SER_FRAMEWORK_TESTS)
   add_executable(framework_tests ${SER_FRAMEWORK_TESTS})
   target_link_libraries(framework_tests PRIVATE ser_framework GTest::gtest_main)
-  gtest_discover_tests(framework_tests TEST_PREFIX "framework/" DISCOVERY_MODE PRE_TEST)
+  gtest_discover_tests(framework_tests TEST_PREFIX "framework/" DISCOVERY_MODE PRE_TEST
+    PROPERTIES ENVIRONMENT "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json")
 endif()

@@ -18,10 +18,17 @@
 #include "runner/report.h"
 
 int main(int argc, char** argv) {
-  // GoogleTest takes its own --gtest_* flags out of argv first.
-  testing::InitGoogleTest(&argc, argv);
+  // GoogleTest would take --help for itself: ours comes first (GoogleTest's own: --gtest_help).
+  bool help = false;
+  for (int i = 1; i < argc; ++i) help = help || std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h";
+  // GoogleTest takes its own --gtest_* flags out of argv.
+  if (!help) testing::InitGoogleTest(&argc, argv);
 
   CLI::App app{"Vulkan Shader Execution Reordering conformance suite", "ser-suite"};
+  app.usage("usage: ser-suite [OPTIONS] [--gtest_* flags]");
+  app.footer("GoogleTest's flags (--gtest_filter, --gtest_output=xml:FILE, sharding through GTEST_TOTAL_SHARDS and "
+             "GTEST_SHARD_INDEX) apply too: --gtest_help lists them. Exit status: 0 nothing failed, 1 a case "
+             "failed, 2 bad usage, 3 no Vulkan device, 4 no case selected, 5 bad input or output file.");
   bool list = false;
   std::string filter = "*", device, json, validation = "auto";
   app.add_flag("--list", list, "print the names of the selected cases, one per line, and exit");
@@ -35,8 +42,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    std::cerr << "\n" << app.help();
+    std::cerr << "ser-suite: " << e.what() << "\n" << app.help();
     return ser::kExitUsage;
   }
 

@@ -1,0 +1,58 @@
+#include <cstdlib>
+
+#include <gtest/gtest.h>
+
+#include "framework/shader/compiler.h"
+
+namespace ser {
+namespace {
+
+constexpr const char* kMiss = R"(#version 460
+#extension GL_EXT_ray_tracing : require
+layout(location = 0) rayPayloadInEXT uint payload;
+void main() { payload = 7u; }
+)";
+
+TEST(Compiler, CompilesToValidSpirv) {
+  const auto spirv = compileGlsl(kMiss, VK_SHADER_STAGE_MISS_BIT_KHR, "test.rmiss");
+  ASSERT_GT(spirv.size(), 5u);
+  EXPECT_EQ(spirv[0], 0x07230203u);  // SPIR-V magic
+  EXPECT_GE(spirv[1], 0x00010400u);  // at least SPIR-V 1.4, which ray tracing needs
+  EXPECT_NO_THROW(validateSpirv(spirv, "test.rmiss"));
+}
+
+TEST(Compiler, ErrorShowsLogAndNumberedSource) {
+  try {
+    compileGlsl("#version 460\nvoid main() { undefined_thing(); }\n", VK_SHADER_STAGE_COMPUTE_BIT, "broken.comp");
+    FAIL() << "no error";
+  } catch (const ShaderError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("glslang could not compile broken.comp"), std::string::npos) << what;
+    EXPECT_NE(what.find("undefined_thing"), std::string::npos) << what;
+    EXPECT_NE(what.find("    2: void main() { undefined_thing(); }"), std::string::npos) << what;
+  }
+}
+
+TEST(Compiler, SpirvValRejectsBrokenModules) {
+  auto spirv = compileGlsl(kMiss, VK_SHADER_STAGE_MISS_BIT_KHR, "test.rmiss");
+  spirv.resize(spirv.size() - 1);  // cut the last instruction short
+  EXPECT_THROW(validateSpirv(spirv, "cut.rmiss"), ShaderError);
+}
+
+TEST(Compiler, CacheHitsOnSecondCompile) {
+  if (shaderCacheDir().empty()) GTEST_SKIP() << "shader cache disabled";
+  const std::string source = std::string(kMiss) + "// cache test " + std::to_string(std::rand()) + "\n";
+  const auto before = shaderCacheStats();
+  const auto first = compileGlsl(source, VK_SHADER_STAGE_MISS_BIT_KHR, "cache.rmiss");
+  const auto second = compileGlsl(source, VK_SHADER_STAGE_MISS_BIT_KHR, "cache.rmiss");
+  EXPECT_EQ(first, second);
+  const auto after = shaderCacheStats();
+  EXPECT_EQ(after.hits - before.hits, 1u);
+}
+
+TEST(Compiler, NumberLines) {
+  EXPECT_EQ(numberLines("a\nb"), "    1: a\n    2: b\n");
+}
+
+}  // namespace
+}  // namespace ser

@@ -1,0 +1,85 @@
+// The case harness on a real device (lavapipe in CI): support checks before running, exceptions turned
+// into statuses, and validation errors failing the case that caused them.
+#include <gtest/gtest.h>
+
+#include "framework/core/session.h"
+#include "framework/vk/check.h"
+#include "framework/vk/instance.h"
+
+namespace ser {
+namespace {
+
+class SessionTest : public testing::Test {
+ protected:
+  static void SetUpTestSuite() { instance_ = new Instance(ValidationMode::Required); }
+  static void TearDownTestSuite() {
+    delete session_;
+    session_ = nullptr;
+    delete instance_;
+  }
+  Session& session() {
+    if (!session_) session_ = new Session(instance_->select(""));
+    return *session_;
+  }
+  static Instance* instance_;
+  static Session* session_;
+};
+Instance* SessionTest::instance_ = nullptr;
+Session* SessionTest::session_ = nullptr;
+
+Case makeCase(FeatureSet features, std::function<Result(Session&)> run) {
+  return Case{"test.case", features, nullptr, std::move(run)};
+}
+
+TEST_F(SessionTest, UnsupportedFeatureIsNotSupportedWithoutRunning) {
+  bool ran = false;
+  // No Mesa driver has SER, and no driver has both ... so pick one the device lacks.
+  const Feature missing = session().info().supported.has(Feature::SerNv) ? Feature::SerExt : Feature::SerNv;
+  const Result r = runCase(session(), makeCase({missing}, [&](Session&) { ran = true; return Result::pass(); }));
+  EXPECT_EQ(r.status, Status::NotSupported);
+  EXPECT_NE(r.message.find("not supported by"), std::string::npos) << r.message;
+  EXPECT_FALSE(ran);
+}
+
+TEST_F(SessionTest, ExtraSupportConditionIsChecked) {
+  Case c = makeCase({}, [](Session&) { return Result::pass(); });
+  c.supported = [](const DeviceInfo&) -> std::optional<std::string> { return "needs a bigger limit"; };
+  const Result r = runCase(session(), c);
+  EXPECT_EQ(r.status, Status::NotSupported);
+  EXPECT_EQ(r.message, "needs a bigger limit");
+}
+
+TEST_F(SessionTest, ExceptionsBecomeStatuses) {
+  auto status = [&](std::function<Result(Session&)> f) { return runCase(session(), makeCase({}, f)).status; };
+  EXPECT_EQ(status([](Session&) -> Result { throw GpuTimeoutError("slow"); }), Status::Timeout);
+  EXPECT_EQ(status([](Session&) -> Result { throw VulkanError("lost", VK_ERROR_DEVICE_LOST); }), Status::Crash);
+  EXPECT_EQ(status([](Session&) -> Result { throw VulkanError("oom", VK_ERROR_OUT_OF_DEVICE_MEMORY); }), Status::Fail);
+  EXPECT_EQ(status([](Session&) -> Result { throw NotSupportedError("late"); }), Status::NotSupported);
+  EXPECT_EQ(status([](Session&) -> Result { throw std::runtime_error("bug"); }), Status::Fail);
+}
+
+TEST_F(SessionTest, ValidationErrorFailsThePassingCase) {
+  const Result r = runCase(session(), makeCase({Feature::RayTracingPipeline}, [](Session& s) {
+    Device& d = s.device({Feature::RayTracingPipeline});
+    // VUID-VkBufferCreateInfo-size-00912: size must be greater than 0.
+    VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    info.size = 0;
+    info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    VkBuffer buffer = VK_NULL_HANDLE;
+    if (vkCreateBuffer(d.handle(), &info, nullptr, &buffer) == VK_SUCCESS) vkDestroyBuffer(d.handle(), buffer, nullptr);
+    return Result::pass();
+  }));
+  EXPECT_EQ(r.status, Status::Fail);
+  EXPECT_NE(r.message.find("validation error"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("VUID-VkBufferCreateInfo-size-00912"), std::string::npos) << r.message;
+  // The next clean case is not blamed for it.
+  EXPECT_EQ(runCase(session(), makeCase({}, [](Session&) { return Result::pass(); })).status, Status::Pass);
+}
+
+TEST_F(SessionTest, DeviceIsReusedForTheSameFeatures) {
+  Device* first = &session().device({Feature::RayTracingPipeline});
+  EXPECT_EQ(first, &session().device({Feature::RayTracingPipeline}));
+}
+
+}  // namespace
+}  // namespace ser

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The command line's contract: exit statuses and messages for good and bad input (README.md, "Exit status").
+set -u
+suite=$1
+fails=0
+expect() {  # expect NAME WANTED_STATUS PATTERN CMD...: runs CMD, checks its exit status and output
+  local name=$1 want=$2 pattern=$3; shift 3
+  local out rc
+  out=$("$@" 2>&1); rc=$?
+  if [ "$rc" != "$want" ]; then echo "FAIL $name: exit $rc, wanted $want"; echo "$out" | head -20; fails=$((fails + 1)); return; fi
+  if ! grep -qE -- "$pattern" <<<"$out"; then echo "FAIL $name: output lacks /$pattern/"; echo "$out" | head -20; fails=$((fails + 1)); return; fi
+  echo "ok   $name"
+}
+
+expect "unknown flag prints usage, exits 2" 2 "^usage: ser-suite \\[OPTIONS\\]" "$suite" --no-such-flag
+expect "bad --validation value exits 2" 2 "--validation: maybe not in" "$suite" --validation=maybe
+expect "--list prints case names" 0 "^core\.smoke\.single_triangle$" "$suite" --list
+expect "--list honours --filter" 0 "^ser\.nv\.query\.property\.reordering_hint$" "$suite" --list --filter 'ser.nv.*'
+expect "negative filter removes cases" 4 "no case matches" "$suite" --list --filter 'core.*-core.smoke.*'
+expect "a filter matching nothing says so, exits 4" 4 "no case matches --filter 'nothing.here'" "$suite" --filter nothing.here
+expect "--device naming no device exits 3" 3 "no Vulkan device matches --device 'no-such-gpu'" "$suite" --device no-such-gpu --filter 'core.*'
+expect "no driver at all exits 3" 3 "no Vulkan device" env VK_DRIVER_FILES=/nonexistent.json "$suite" --filter 'core.*'
+expect "device report comes first" 0 "^Device 0: llvmpipe" "$suite" --filter 'ser.nv.query.*'
+expect "closing line counts statuses" 0 "^0 passed, 0 failed, 4 skipped$" "$suite" --filter 'ser.nv.query.*'
+expect "NotSupported carries its reason" 0 "VK_NV_ray_tracing_invocation_reorder is not exposed by llvmpipe" "$suite" --filter 'ser.nv.query.*'
+
+# --json writes the device report, a record per case and the summary.
+json=$(mktemp)
+"$suite" --filter 'core.smoke.*:ser.ext.query.feature.*' --json "$json" >/dev/null 2>&1
+if grep -q '"name": "core.smoke.single_triangle"' "$json" && grep -q '"status": "NotSupported"' "$json" &&
+   grep -q '"driver_name": "llvmpipe"' "$json" && grep -q '"Pass": 1' "$json"; then echo "ok   --json"; else
+  echo "FAIL --json: unexpected content"; cat "$json"; fails=$((fails + 1)); fi
+rm -f "$json"
+
+[ "$fails" = 0 ] || { echo "$fails check(s) failed"; exit 1; }
