@@ -1,4 +1,4 @@
-#include <cstdlib>
+#include <chrono>
 
 #include <gtest/gtest.h>
 
@@ -41,12 +41,15 @@ TEST(Compiler, SpirvValRejectsBrokenModules) {
 
 TEST(Compiler, CacheHitsOnSecondCompile) {
   if (shaderCacheDir().empty()) GTEST_SKIP() << "shader cache disabled";
-  const std::string source = std::string(kMiss) + "// cache test " + std::to_string(std::rand()) + "\n";
+  // A source no earlier run compiled: the first compile misses, the second hits.
+  const std::string source = std::string(kMiss) + "// cache test " +
+                             std::to_string(std::chrono::system_clock::now().time_since_epoch().count()) + "\n";
   const auto before = shaderCacheStats();
   const auto first = compileGlsl(source, VK_SHADER_STAGE_MISS_BIT_KHR, "cache.rmiss");
   const auto second = compileGlsl(source, VK_SHADER_STAGE_MISS_BIT_KHR, "cache.rmiss");
   EXPECT_EQ(first, second);
   const auto after = shaderCacheStats();
+  EXPECT_EQ(after.misses - before.misses, 1u);
   EXPECT_EQ(after.hits - before.hits, 1u);
 }
 
