@@ -32,8 +32,8 @@ class Session {
 
  private:
   const DeviceInfo& info_;
-  std::map<std::string, std::shared_ptr<void>> shared_;  // destroyed before the device they belong to
   std::unique_ptr<Device> device_;
+  std::map<std::string, std::shared_ptr<void>> shared_;  // declared after device_: destroyed before it
 };
 
 // Runs one case: support check first, then the case; exceptions and validation errors become statuses.

@@ -73,7 +73,7 @@ RayOutcome resolveOutcome(const std::vector<Site>& sites, const std::vector<Shar
   }
   std::vector<size_t> choice(sites.size(), 0);
   std::vector<const Candidate*> present;
-  bool orderDoubt = false;
+  bool tieDoubt = false, terminateDoubt = false;
   for (uint64_t n = 0; n < combinations; ++n) {
     uint64_t rest = n;
     for (size_t i = 0; i < sites.size(); ++i) {
@@ -96,7 +96,11 @@ RayOutcome resolveOutcome(const std::vector<Site>& sites, const std::vector<Shar
       continue;
     }
     const std::vector<size_t> results = possibleResults(present, rayFlags);
-    if (results.size() > 1) orderDoubt = true;
+    if (results.size() > 1) {
+      const bool terminates = std::any_of(present.begin(), present.end(),
+                                          [](const Candidate* c) { return c->verdict == Verdict::Terminates; });
+      (terminates ? terminateDoubt : tieDoubt) = true;
+    }
     for (size_t i : results) addUnique(outcome.acceptable, present[i]->record);
   }
 
@@ -105,11 +109,11 @@ RayOutcome resolveOutcome(const std::vector<Site>& sites, const std::vector<Shar
     const auto add = [&why](const std::string& s) { why += (why.empty() ? "" : "; ") + s; };
     for (const Site& s : sites)
       if (!s.doubt.empty()) add(s.doubt);
-    if (orderDoubt) {
-      if (rayFlags & kRayTerminateOnFirstHit)
-        add("TerminateOnFirstHit: any confirmed candidate may be the first");
-      else
-        add("traversal order: a terminating any-hit or candidates within their t error of each other");
+    if (rayFlags & kRayTerminateOnFirstHit) {
+      if (tieDoubt || terminateDoubt) add("TerminateOnFirstHit: any confirmed candidate may be the first");
+    } else {
+      if (terminateDoubt) add("terminating any-hit: traversal order decides which candidate is committed");
+      if (tieDoubt) add("candidates within their t error of each other (or at equal t)");
     }
     outcome.ambiguity = why;
   }

@@ -127,7 +127,7 @@ void addTriangleSites(const Context& ctx, const Triangles& tris, std::vector<Sit
       std::ostringstream why;
       why << where(ctx.instanceIndex, ctx.geometryIndex, p) << ": ";
       if (test.grazing) why << "ray nearly in the triangle's plane";
-      else if (cover == Coverage::Maybe) why << "ray within " << test.edgeError << " (edge function) of an edge or vertex";
+      else if (cover == Coverage::Maybe) why << "ray within the error bound of an edge or vertex";
       if (range == InRange::Maybe && !test.grazing)
         why << (cover == Coverage::Maybe ? ", and " : "") << "t = " << test.t << " within " << test.tError
             << " of tMin/tMax";

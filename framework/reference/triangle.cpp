@@ -33,47 +33,84 @@ TriangleTest testTriangle(const ObjectRay& ray, const std::array<glm::dvec3, 3>&
 
   const glm::dvec3& o = ray.origin;
   const glm::dvec3& d = ray.direction;
-  const glm::dvec3 a = vtx[0] - o, b = vtx[1] - o, c = vtx[2] - o;
-  r.edge = {glm::dot(d, glm::cross(b, c)), glm::dot(d, glm::cross(c, a)), glm::dot(d, glm::cross(a, b))};
+  const std::array<glm::dvec3, 3> rel = {vtx[0] - o, vtx[1] - o, vtx[2] - o};
+  r.edge = {glm::dot(d, glm::cross(rel[1], rel[2])), glm::dot(d, glm::cross(rel[2], rel[0])),
+            glm::dot(d, glm::cross(rel[0], rel[1]))};
   r.det = glm::dot(d, n);
-
-  // Section 3.1. L bounds every shifted vertex coordinate, D = |d_kz| is Woop's major direction axis.
-  const double L = std::max({normInf(a), normInf(b), normInf(c)});
-  const double D = normInf(d);
-  // eta: how far the float object-space ray moves a sheared vertex coordinate (origin and shear errors).
-  const double eta = 2.0 * ray.originError + 2.0 * ray.directionError * L / D;
-  // Sheared coordinates are <= 2L with relative error gamma_4; one 2x2 cross gives 8 gamma_10 L^2, the ray's
-  // own error 8 L eta; the factor D converts Woop's units into the triple products used here.
-  r.edgeError = D * (8.0 * floatGamma(10) * L * L + 8.0 * L * eta);
-  for (int i = 0; i < 3; ++i) r.edgeSign[i] = signBeyond(r.edge[i], r.edgeError);
-
+  r.t = r.det != 0 ? glm::dot(rel[0], n) / r.det : std::numeric_limits<double>::infinity();
+  r.u = r.det != 0 ? r.edge[1] / r.det : 0;
+  r.v = r.det != 0 ? r.edge[2] / r.det : 0;
   const double sumAbs = std::abs(r.edge[0]) + std::abs(r.edge[1]) + std::abs(r.edge[2]);
-  const double detError = 3.0 * r.edgeError + floatGamma(2) * sumAbs;
-  r.grazing = std::abs(r.det) <= 4.0 * r.edgeError || detError >= 0.5 * std::abs(r.det);
-  if (r.grazing) {
-    // The ray is (nearly) in the triangle's plane: the float det may have either sign or vanish.
-    const double inf = std::numeric_limits<double>::infinity();
-    r.t = r.det != 0 ? glm::dot(a, n) / r.det : inf;
-    r.tError = inf;
-    r.baryError = inf;
-    r.u = r.det != 0 ? r.edge[1] / r.det : 0;
-    r.v = r.det != 0 ? r.edge[2] / r.det : 0;
-    return r;
-  }
-
-  r.t = glm::dot(a, n) / r.det;
-  r.u = r.edge[1] / r.det;
-  r.v = r.edge[2] / r.det;
   const double absDet = std::abs(r.det);
   const double absT = std::abs(r.t);
-  // Section 3.2: 1/(1 - detError/|det|) makes the first-order bounds rigorous (it is <= 2 here).
-  const double second = 1.0 / (1.0 - detError / absDet);
-  const double rounding = floatGamma(4) * (L / D) * sumAbs / absDet + floatGamma(3) * absT +
-                          (L / D + absT) * 24.0 * floatGamma(10) * L * L * D / absDet;
-  const double perturbation = (ray.originError + absT * ray.directionError) * norm1(n) / absDet;
-  r.tError = second * (rounding + perturbation);
-  const double maxBary = std::max(std::abs(r.u), std::abs(r.v));
-  r.baryError = second * (r.edgeError / absDet + maxBary * (detError / absDet + kFloatUnitRoundoff));
+
+  // Section 3: Woop's shear for every axis the implementation may take as the major one (its float
+  // direction is within E_d of ours, so near-ties may go either way); the bounds are the worst of them.
+  const double dMax = normInf(d);
+  double worstT = 0, worstBary = 0, worstDetError = 0;
+  r.edgeError = {0, 0, 0};
+  bool evaluated = false;
+  for (int kz = 0; kz < 3; ++kz) {
+    const double dz = std::abs(d[kz]);
+    if (dz + ray.directionError < dMax - ray.directionError || dz <= ray.directionError) continue;
+    const int kx = (kz + 1) % 3, ky = (kz + 2) % 3;
+    const double sx = d[kx] / d[kz], sy = d[ky] / d[kz];
+    const double dzLow = dz - ray.directionError;
+    evaluated = true;
+    // Per vertex: the sheared coordinates' magnitude (lat), the rounding error of computing them
+    // (gamma_4: a subtraction, the shear factor, a product, a subtraction), and that plus the shift the
+    // float object-space ray causes (origin error on two terms, shear-factor error times |A'z|).
+    std::array<double, 3> lat{}, eRound{}, eTotal{}, z{};
+    for (int i = 0; i < 3; ++i) {
+      const glm::dvec3& a = rel[i];
+      const double x = a[kx] - sx * a[kz], y = a[ky] - sy * a[kz];
+      lat[i] = std::max(std::abs(x), std::abs(y));
+      eRound[i] = floatGamma(4) * std::max(std::abs(a[kx]) + std::abs(sx * a[kz]), std::abs(a[ky]) + std::abs(sy * a[kz]));
+      const double shift = 2.0 * ray.originError + 2.0 * ray.directionError * std::abs(a[kz]) / dzLow;
+      eTotal[i] = eRound[i] + shift;
+      z[i] = std::abs(a[kz]) / dz;
+    }
+    // A 2x2 cross product P.x Q.y - P.y Q.x of coordinates with errors eP, eQ: the propagated input error
+    // plus the rounding of two products and a subtraction. Times dz: Woop's units to the triple products.
+    const auto cross2 = [&](int p, int q, const std::array<double, 3>& e) {
+      return dz * (2.0 * (lat[p] * e[q] + lat[q] * e[p] + e[p] * e[q]) +
+                   2.0 * floatGamma(2) * (lat[p] + e[p]) * (lat[q] + e[q]));
+    };
+    // U uses vertices 1, 2; V uses 2, 0; W uses 0, 1.
+    const std::array<double, 3> edgeTotal = {cross2(1, 2, eTotal), cross2(2, 0, eTotal), cross2(0, 1, eTotal)};
+    const std::array<double, 3> edgeRound = {cross2(1, 2, eRound), cross2(2, 0, eRound), cross2(0, 1, eRound)};
+    for (int i = 0; i < 3; ++i) r.edgeError[i] = std::max(r.edgeError[i], edgeTotal[i]);
+    const double detError = edgeTotal[0] + edgeTotal[1] + edgeTotal[2] + floatGamma(2) * sumAbs;
+    worstDetError = std::max(worstDetError, detError);
+    if (absDet == 0 || detError >= 0.5 * absDet) continue;  // grazing, decided below
+    // Section 3.2. t = T / det, T = sum U_i z_i with z_i = Sz A'z_i (gamma_3); the edge functions' rounding
+    // error moves t by at most sum dU_i (z_i + |t|) / |det|; T's products and sum add gamma_6.
+    const double second = 1.0 / (1.0 - detError / absDet);
+    double fromEdges = 0, weighted = 0;
+    for (int i = 0; i < 3; ++i) {
+      fromEdges += edgeRound[i] * (z[i] + absT);
+      weighted += std::abs(r.edge[i]) * z[i];
+    }
+    const double rounding = (fromEdges + floatGamma(6) * weighted + floatGamma(2) * absT * sumAbs) / absDet +
+                            kFloatUnitRoundoff * absT;
+    // The float ray's own error moves the plane intersection by (dO . n + t dD . n) / (d . n).
+    const double perturbation = (ray.originError + absT * ray.directionError) * norm1(n) / absDet;
+    worstT = std::max(worstT, second * (rounding + perturbation));
+    for (int k = 1; k < 3; ++k) {
+      const double b = std::abs(k == 1 ? r.u : r.v);
+      worstBary = std::max(worstBary, second * (edgeTotal[k] / absDet + b * (detError / absDet + kFloatUnitRoundoff)));
+    }
+  }
+  for (int i = 0; i < 3; ++i) r.edgeSign[i] = signBeyond(r.edge[i], r.edgeError[i]);
+  // No axis evaluated: the direction's error reaches its size, nothing is knowable.
+  r.grazing = !evaluated || absDet == 0 || worstDetError >= 0.5 * absDet;
+  if (r.grazing) {
+    // The ray is (nearly) in the triangle's plane: the float det may have either sign or vanish.
+    r.tError = r.baryError = std::numeric_limits<double>::infinity();
+    return r;
+  }
+  r.tError = worstT;
+  r.baryError = worstBary;
   return r;
 }
 

@@ -34,10 +34,10 @@ enum class Sign { Negative, Positive, Uncertain };
 struct TriangleTest {
   bool degenerate = false;             // a repeated vertex: zero area, never a candidate
   std::array<double, 3> edge{};        // U, V, W
-  double edgeError = 0;                // E_edge: bound on each edge function's float error
+  std::array<double, 3> edgeError{};   // bound on each one's float error (same units)
   std::array<Sign, 3> edgeSign{};      // sign of U, V, W beyond edgeError
   double det = 0;                      // d . n
-  bool grazing = false;                // |det| within 4 E_edge: t, barycentrics and facing unknowable
+  bool grazing = false;                // det's error reaches |det| / 2: t, barycentrics, facing unknowable
   double t = 0, tError = 0;
   double u = 0, v = 0, baryError = 0;  // barycentric error bound, same for u and v
 };

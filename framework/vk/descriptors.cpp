@@ -16,14 +16,10 @@ Bindings& Bindings::storageBuffer(uint32_t binding, const Buffer& buffer) {
   return *this;
 }
 
-DescriptorSet::DescriptorSet(Device& device, const Bindings& bindings, uint32_t pushConstantBytes)
+DescriptorLayout::DescriptorLayout(Device& device, const Bindings& shape, uint32_t pushConstantBytes)
     : device_(device.handle()) {
   std::vector<VkDescriptorSetLayoutBinding> layoutBindings;
-  std::vector<VkDescriptorPoolSize> sizes;
-  for (const auto& e : bindings.entries_) {
-    layoutBindings.push_back({e.binding, e.type, 1, kRayTracingStages, nullptr});
-    sizes.push_back({e.type, 1});
-  }
+  for (const auto& e : shape.entries_) layoutBindings.push_back({e.binding, e.type, 1, kRayTracingStages, nullptr});
   VkDescriptorSetLayoutCreateInfo layout{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
   layout.bindingCount = static_cast<uint32_t>(layoutBindings.size());
   layout.pBindings = layoutBindings.data();
@@ -36,16 +32,30 @@ DescriptorSet::DescriptorSet(Device& device, const Bindings& bindings, uint32_t 
   pl.pushConstantRangeCount = pushConstantBytes ? 1 : 0;
   pl.pPushConstantRanges = &push;
   SER_VK(vkCreatePipelineLayout(device_, &pl, nullptr, &pipelineLayout_));
+}
 
+DescriptorLayout::~DescriptorLayout() {
+  vkDestroyPipelineLayout(device_, pipelineLayout_, nullptr);
+  vkDestroyDescriptorSetLayout(device_, layout_, nullptr);
+}
+
+DescriptorSet::DescriptorSet(Device& device, const Bindings& bindings, uint32_t pushConstantBytes)
+    : DescriptorSet(device, std::make_shared<DescriptorLayout>(device, bindings, pushConstantBytes), bindings) {}
+
+DescriptorSet::DescriptorSet(Device& device, std::shared_ptr<const DescriptorLayout> layout, const Bindings& bindings)
+    : device_(device.handle()), layout_(std::move(layout)) {
+  std::vector<VkDescriptorPoolSize> sizes;
+  for (const auto& e : bindings.entries_) sizes.push_back({e.type, 1});
   VkDescriptorPoolCreateInfo pool{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pool.maxSets = 1;
   pool.poolSizeCount = static_cast<uint32_t>(sizes.size());
   pool.pPoolSizes = sizes.data();
   SER_VK(vkCreateDescriptorPool(device_, &pool, nullptr, &pool_));
+  const VkDescriptorSetLayout setLayout = layout_->setLayout();
   VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
   alloc.descriptorPool = pool_;
   alloc.descriptorSetCount = 1;
-  alloc.pSetLayouts = &layout_;
+  alloc.pSetLayouts = &setLayout;
   SER_VK(vkAllocateDescriptorSets(device_, &alloc, &set_));
 
   // Both vectors are sized up front: the writes point into them.
@@ -72,14 +82,11 @@ DescriptorSet::DescriptorSet(Device& device, const Bindings& bindings, uint32_t 
   vkUpdateDescriptorSets(device_, static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
 }
 
-DescriptorSet::~DescriptorSet() {
-  vkDestroyDescriptorPool(device_, pool_, nullptr);
-  vkDestroyPipelineLayout(device_, pipelineLayout_, nullptr);
-  vkDestroyDescriptorSetLayout(device_, layout_, nullptr);
-}
+DescriptorSet::~DescriptorSet() { vkDestroyDescriptorPool(device_, pool_, nullptr); }
 
 void DescriptorSet::bind(VkCommandBuffer cmd) const {
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, pipelineLayout_, 0, 1, &set_, 0, nullptr);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, layout_->pipelineLayout(), 0, 1, &set_, 0,
+                          nullptr);
 }
 
 }  // namespace ser

@@ -2,6 +2,7 @@
 // case chooses, visible to every ray tracing stage; plus the pipeline layout built on it.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include <volk.h>
@@ -18,6 +19,7 @@ class Bindings {
 
  private:
   friend class DescriptorSet;
+  friend class DescriptorLayout;
   struct Entry {
     uint32_t binding;
     VkDescriptorType type;
@@ -27,20 +29,41 @@ class Bindings {
   std::vector<Entry> entries_;
 };
 
-class DescriptorSet {
+// The set layout and pipeline layout for one shape of Bindings (binding numbers and types). Pipelines
+// keep a pointer to the layout they were made with, so it lives as long as they are shared.
+class DescriptorLayout {
  public:
-  DescriptorSet(Device& device, const Bindings& bindings, uint32_t pushConstantBytes = 0);
-  ~DescriptorSet();
-  DescriptorSet(const DescriptorSet&) = delete;
-  DescriptorSet& operator=(const DescriptorSet&) = delete;
+  DescriptorLayout(Device& device, const Bindings& shape, uint32_t pushConstantBytes = 0);
+  ~DescriptorLayout();
+  DescriptorLayout(const DescriptorLayout&) = delete;
+  DescriptorLayout& operator=(const DescriptorLayout&) = delete;
 
+  VkDescriptorSetLayout setLayout() const { return layout_; }
   VkPipelineLayout pipelineLayout() const { return pipelineLayout_; }
-  void bind(VkCommandBuffer cmd) const;
 
  private:
   VkDevice device_;
   VkDescriptorSetLayout layout_ = VK_NULL_HANDLE;
   VkPipelineLayout pipelineLayout_ = VK_NULL_HANDLE;
+};
+
+class DescriptorSet {
+ public:
+  // A set with a layout of its own.
+  DescriptorSet(Device& device, const Bindings& bindings, uint32_t pushConstantBytes = 0);
+  // A set of a shared layout; `bindings` must have the layout's shape.
+  DescriptorSet(Device& device, std::shared_ptr<const DescriptorLayout> layout, const Bindings& bindings);
+  ~DescriptorSet();
+  DescriptorSet(const DescriptorSet&) = delete;
+  DescriptorSet& operator=(const DescriptorSet&) = delete;
+
+  VkPipelineLayout pipelineLayout() const { return layout_->pipelineLayout(); }
+  const std::shared_ptr<const DescriptorLayout>& layout() const { return layout_; }
+  void bind(VkCommandBuffer cmd) const;
+
+ private:
+  VkDevice device_;
+  std::shared_ptr<const DescriptorLayout> layout_;
   VkDescriptorPool pool_ = VK_NULL_HANDLE;
   VkDescriptorSet set_ = VK_NULL_HANDLE;
 };

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -142,6 +143,7 @@ TEST(FloatModel, ObjectRayAndInverseStayWithinTheirBounds) {
 TEST(FloatModel, WatertightTriangleStaysWithinItsBoundsAndCertainties) {
   Sampler s;
   int hits = 0, maybes = 0;
+  double worstT = 0, worstBary = 0;
   for (int n = 0; n < 40000; ++n) {
     const Transform t = s.transform();
     std::array<Vec, 3> vtx = {s.vec(2), s.vec(2), s.vec(2)};
@@ -170,10 +172,17 @@ TEST(FloatModel, WatertightTriangleStaysWithinItsBoundsAndCertainties) {
       ASSERT_LE(std::abs(f.t - test.t), test.tError) << n;
       ASSERT_LE(std::abs(f.u - test.u), test.baryError) << n;
       ASSERT_LE(std::abs(f.v - test.v), test.baryError) << n;
+      worstT = std::max(worstT, std::abs(f.t - test.t) / test.tError);
+      worstBary = std::max(worstBary, std::max(std::abs(f.u - test.u), std::abs(f.v - test.v)) / test.baryError);
     }
   }
   EXPECT_GT(hits, 10000);
   EXPECT_GT(maybes, 1000);  // the edge-midpoint rays
+  // The bounds are worst cases (mostly the normwise inverse bound, ERROR_ANALYSIS.md 2.1), about 100x the
+  // typical error of random configurations; this keeps them from silently growing vacuous.
+  EXPECT_GT(worstT, 0.002);
+  EXPECT_GT(worstBary, 0.002);
+  std::printf("largest error / bound: t %.3f, barycentrics %.3f\n", worstT, worstBary);
 }
 
 // procedural.h's sphere program, in float.

@@ -1,0 +1,163 @@
+#include "framework/capture/capture.h"
+
+#include <map>
+#include <memory>
+
+#include "framework/core/session.h"
+#include "framework/vk/accel.h"
+#include "framework/vk/descriptors.h"
+#include "framework/vk/sbt.h"
+#include "framework/vk/shader_layout.h"
+#include "framework/vk/shader_program.h"
+
+namespace ser {
+
+namespace {
+
+// One pipeline serves every scene (lavapipe JIT-compiles each pipeline as one big shader, so they are
+// expensive): raygen, one miss shader, and a hit group for each (intersection program, any-hit) pair.
+constexpr AnyHit kAnyHits[] = {AnyHit::None, AnyHit::Accept, AnyHit::Ignore, AnyHit::Terminate};
+constexpr IntersectionProgram kPrograms[] = {IntersectionProgram::None, IntersectionProgram::Sphere};
+
+uint32_t hitGroupIndex(const HitGroup& g) {
+  return 2 + static_cast<uint32_t>(g.intersection) * 4 + static_cast<uint32_t>(g.anyHit);  // after raygen, miss
+}
+
+const char* anyHitFile(AnyHit a) {
+  switch (a) {
+    case AnyHit::Accept: return "anyhit_accept.rahit";
+    case AnyHit::Ignore: return "anyhit_ignore.rahit";
+    case AnyHit::Terminate: return "anyhit_terminate.rahit";
+    case AnyHit::None: break;
+  }
+  return nullptr;
+}
+
+struct CapturePipeline {
+  std::shared_ptr<const DescriptorLayout> layout;
+  std::unique_ptr<RtPipeline> pipeline;
+};
+
+// Layout of the capture shaders: 0 TLAS, 1 rays, 2 records, 3 box table, 4 boxes.
+Bindings captureBindings(VkAccelerationStructureKHR tlas, const Buffer& rays, const Buffer& records,
+                         const Buffer& table, const Buffer& boxes) {
+  return Bindings()
+      .accelerationStructure(0, tlas)
+      .storageBuffer(1, rays)
+      .storageBuffer(2, records)
+      .storageBuffer(3, table)
+      .storageBuffer(4, boxes);
+}
+
+RtPipelineDesc captureDesc() {
+  RtPipelineDesc d;
+  d.raygen.push_back(addShader(d, VK_SHADER_STAGE_RAYGEN_BIT_KHR, "capture.rgen"));
+  d.miss.push_back(addShader(d, VK_SHADER_STAGE_MISS_BIT_KHR, "capture.rmiss"));
+  const uint32_t triangleHit = addShader(d, VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "capture_triangle.rchit");
+  const uint32_t sphereHit = addShader(d, VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "capture_sphere.rchit");
+  const uint32_t sphere = addShader(d, VK_SHADER_STAGE_INTERSECTION_BIT_KHR, "intersection_sphere.rint");
+  std::map<AnyHit, uint32_t> anyHits;
+  for (AnyHit a : kAnyHits)
+    if (anyHitFile(a)) anyHits[a] = addShader(d, VK_SHADER_STAGE_ANY_HIT_BIT_KHR, anyHitFile(a));
+  for (IntersectionProgram p : kPrograms)
+    for (AnyHit a : kAnyHits) {
+      HitGroupDesc g;
+      g.closestHit = p == IntersectionProgram::Sphere ? sphereHit : triangleHit;
+      g.intersection = p == IntersectionProgram::Sphere ? sphere : kNoShader;
+      g.anyHit = anyHits.count(a) ? anyHits[a] : kNoShader;
+      d.hit.push_back(g);
+    }
+  return d;
+}
+
+std::vector<uint8_t> recordId(uint32_t id) {
+  std::vector<uint8_t> data(4);
+  std::memcpy(data.data(), &id, 4);
+  return data;
+}
+
+// See shaders/intersection_sphere.rint for the layout.
+std::vector<uint32_t> boxTable(const Scene& scene, std::vector<Aabb>& boxes) {
+  std::vector<uint32_t> blasFirstGeometry, geometryFirstBox;
+  for (const Blas& b : scene.blases) {
+    blasFirstGeometry.push_back(static_cast<uint32_t>(geometryFirstBox.size()));
+    for (const Geometry& g : b.geometries) {
+      geometryFirstBox.push_back(static_cast<uint32_t>(boxes.size()));
+      if (!g.isTriangles()) boxes.insert(boxes.end(), g.aabbs().boxes.begin(), g.aabbs().boxes.end());
+    }
+  }
+  std::vector<uint32_t> table = {static_cast<uint32_t>(scene.instances.size())};
+  for (const Instance& in : scene.instances) table.push_back(blasFirstGeometry.at(in.blas));
+  table.insert(table.end(), geometryFirstBox.begin(), geometryFirstBox.end());
+  return table;
+}
+
+}  // namespace
+
+std::vector<CaptureRecord> captureScene(Session& session, const Scene& scene) {
+  Device& device = session.device({Feature::RayTracingPipeline});
+  SceneAccel accel(device, scene);
+  constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  Buffer rays = makeBuffer(device, std::span<const Ray>(scene.rays), kStorage);
+  Buffer records(device, sizeof(CaptureRecord) * std::max<size_t>(scene.rays.size(), 1), kStorage);
+  records.fill(0);
+  std::vector<Aabb> boxes;
+  const std::vector<uint32_t> table = boxTable(scene, boxes);
+  Buffer tableBuffer = makeBuffer(device, std::span<const uint32_t>(table), kStorage);
+  Buffer boxBuffer = makeBuffer(device, std::span<const Aabb>(boxes), kStorage);
+  const Bindings bindings = captureBindings(accel.tlas(), rays, records, tableBuffer, boxBuffer);
+  // One layout and pipeline for every scene of the session.
+  auto& shared = session.shared<CapturePipeline>("capture.pipeline", [&] {
+    auto p = std::make_unique<CapturePipeline>();
+    p->layout = std::make_shared<DescriptorLayout>(device, bindings);
+    p->pipeline = std::make_unique<RtPipeline>(device, captureDesc(), p->layout->pipelineLayout());
+    return p;
+  });
+  DescriptorSet set(device, shared.layout, bindings);
+  const RtPipeline& pipeline = *shared.pipeline;
+
+  SbtDesc sbt;
+  sbt.raygen = {0, {}};
+  for (uint32_t m = 0; m < scene.missCount; ++m) sbt.miss.push_back({1, recordId(m)});
+  for (uint32_t h = 0; h < scene.hitGroups.size(); ++h)
+    sbt.hit.push_back({hitGroupIndex(scene.hitGroups[h]), recordId(h)});
+  Sbt table_(device, pipeline, sbt);
+
+  device.submit([&](VkCommandBuffer cmd) {
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, pipeline.handle());
+    set.bind(cmd);
+    traceRays(cmd, table_, static_cast<uint32_t>(scene.rays.size()));
+  });
+  auto out = records.read<CaptureRecord>();
+  out.resize(scene.rays.size());
+  return out;
+}
+
+HitRecord toHitRecord(const CaptureRecord& r, bool proceduralAttributes) {
+  HitRecord h;
+  h.hit = r.shader == kCaptureHit;
+  if (!h.hit) {
+    h.missIndex = r.shaderRecord;
+    return h;
+  }
+  h.t = r.t;
+  h.instanceIndex = r.instanceId;
+  h.instanceCustomIndex = r.instanceCustomIndex;
+  h.geometryIndex = r.geometryIndex;
+  h.primitiveIndex = r.primitiveId;
+  h.hitKind = r.hitKind;
+  h.sbtRecordIndex = r.shaderRecord;
+  h.triangle = !proceduralAttributes;
+  h.objectOrigin = {r.objectOrigin[0], r.objectOrigin[1], r.objectOrigin[2]};
+  h.objectDirection = {r.objectDirection[0], r.objectDirection[1], r.objectDirection[2]};
+  for (int c = 0; c < 4; ++c)
+    for (int k = 0; k < 3; ++k) {
+      h.objectToWorld[c][k] = r.objectToWorld[c][k];
+      h.worldToObject[c][k] = r.worldToObject[c][k];
+    }
+  h.attributeCount = proceduralAttributes ? 3 : 2;
+  for (uint32_t i = 0; i < h.attributeCount; ++i) h.attributes[i] = r.attributes[i];
+  return h;
+}
+
+}  // namespace ser
