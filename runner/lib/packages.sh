@@ -23,6 +23,12 @@ SER_PACKAGES=(
   "mesa-vulkan-drivers 25.1"
   "vulkan-utility-libraries-dev 1.4.350"
   "vulkan-tools -"
-  "patchelf -"
   "file -"
+  "binutils -"
+  "libglvnd0 -"
+  "libegl1 -"
+  "libgl1 -"
+  "libglx0 -"
+  "libopengl0 -"
+  "libgles2 -"
 )
