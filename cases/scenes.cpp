@@ -103,6 +103,7 @@ Result runScene(Session& session, const Scene& scene) {
                              std::to_string(ambiguous) + " ambiguous)";
   result.message = counts + ", " + result.message;
   if (expect.ok() && !stats.fields().empty()) result.message += "; largest error: " + stats.summary();
+  result.errors = std::make_shared<const ErrorStats>(std::move(stats));
   return result;
 }
 

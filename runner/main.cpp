@@ -29,12 +29,13 @@ int main(int argc, char** argv) {
   app.footer("GoogleTest's flags (--gtest_filter, --gtest_output=xml:FILE, sharding through GTEST_TOTAL_SHARDS and "
              "GTEST_SHARD_INDEX) apply too: --gtest_help lists them. Exit status: 0 nothing failed, 1 a case "
              "failed, 2 bad usage, 3 no Vulkan device, 4 no case selected, 5 bad input or output file.");
-  bool list = false;
+  bool list = false, measure = false;
   std::string filter = "*", device, json, validation = "auto";
   app.add_flag("--list", list, "print the names of the selected cases, one per line, and exit");
   app.add_option("--filter", filter, "GoogleTest-style filter: POS1:POS2-NEG1:NEG2 ('*', '?' wildcards)");
   app.add_option("--device", device, "physical device: index, or a substring of its name (default: the first)");
   app.add_option("--json", json, "write the results (device report, cases, summary) to this file");
+  app.add_flag("--measure", measure, "print the largest error observed per float field, next to its tolerance");
   app.add_option("--validation", validation, "Khronos validation layer: on (required), off, auto (if present)")
       ->check(CLI::IsMember({"on", "off", "auto"}));
   try {
@@ -79,6 +80,7 @@ int main(int argc, char** argv) {
       ser::Session session(info);  // its devices go before the instance does
       ser::runWithGoogleTest(session, selected, report);
     }
+    if (measure) report.printErrors(std::cout);
     report.printSummary(std::cout);
     if (!json.empty() && !report.writeJson(json)) {
       std::cerr << "ser-suite: error: cannot write " << json << "\n";

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "framework/compare/error_stats.h"
 #include "framework/vk/validation.h"
 
 namespace ser {
@@ -53,13 +54,32 @@ void Report::printSummary(std::ostream& out) const {
   out << passed << " passed, " << failed << " failed, " << count(Status::NotSupported) << " skipped\n";
 }
 
+void Report::printErrors(std::ostream& out) const {
+  ErrorStats all;
+  for (const auto& r : records_)
+    if (r.result.errors) all.merge(*r.result.errors);
+  out << "\nLargest error per field against the reference (all cases)\n";
+  char line[160];
+  std::snprintf(line, sizeof line, "%-18s %12s %10s %12s %14s %9s\n", "field", "max abs", "max ulps", "tolerance",
+                "of tolerance", "samples");
+  out << line;
+  for (const auto& [name, f] : all.fields()) {
+    std::snprintf(line, sizeof line, "%-18s %12.3g %10.1f %12.3g %13.1f%% %9zu\n", name.c_str(), f.maxAbs, f.maxUlps,
+                  f.toleranceAtMax, 100 * f.maxRatio, f.samples);
+    out << line;
+  }
+}
+
 bool Report::writeJson(const std::string& path) const {
   nlohmann::json cases = nlohmann::json::array();
-  for (const auto& r : records_)
-    cases.push_back({{"name", r.name},
-                     {"status", statusName(r.result.status)},
-                     {"message", r.result.message},
-                     {"seconds", r.seconds}});
+  for (const auto& r : records_) {
+    nlohmann::json c = {{"name", r.name},
+                        {"status", statusName(r.result.status)},
+                        {"message", r.result.message},
+                        {"seconds", r.seconds}};
+    if (r.result.errors) c["errors"] = r.result.errors->json();
+    cases.push_back(c);
+  }
   nlohmann::json summary = {{"total", records_.size()}, {"seconds", totalSeconds_},
                             {"validation", validation_},
                             {"validation_errors", ValidationLog::get().totalErrors()}};

@@ -31,6 +31,9 @@ class Report {
   // counts Pass and the two warnings, failed counts Fail, Crash and Timeout, skipped counts NotSupported.
   void printSummary(std::ostream& out) const;
   bool writeJson(const std::string& path) const;
+  // The measurement table (--measure): per float field, over every case that compared it, the largest
+  // error observed, in absolute terms, ULPs and as a share of the tolerance it was held to.
+  void printErrors(std::ostream& out) const;
 
  private:
   const DeviceInfo& info_;

@@ -1,11 +1,14 @@
 // Case statuses, as the Vulkan CTS defines them, plus the two the isolating runner records.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 
 namespace ser {
+
+class ErrorStats;
 
 enum class Status {
   Pass,
@@ -30,6 +33,8 @@ bool isFailure(Status status);
 struct Result {
   Status status = Status::Pass;
   std::string message;
+  // Largest observed error per float field against the reference (cases that compare floats set it).
+  std::shared_ptr<const ErrorStats> errors;
 
   static Result pass(std::string message = {}) { return {Status::Pass, std::move(message)}; }
   static Result fail(std::string message) { return {Status::Fail, std::move(message)}; }
