@@ -1,8 +1,8 @@
 #include "framework/capture/capture.h"
 
-#include <map>
 #include <memory>
 
+#include "framework/capture/scene_program.h"
 #include "framework/core/session.h"
 #include "framework/vk/accel.h"
 #include "framework/vk/descriptors.h"
@@ -15,24 +15,7 @@ namespace ser {
 namespace {
 
 // One pipeline serves every scene (lavapipe JIT-compiles each pipeline as one big shader, so they are
-// expensive): raygen, one miss shader, and a hit group for each (intersection program, any-hit) pair.
-constexpr AnyHit kAnyHits[] = {AnyHit::None, AnyHit::Accept, AnyHit::Ignore, AnyHit::Terminate};
-constexpr IntersectionProgram kPrograms[] = {IntersectionProgram::None, IntersectionProgram::Sphere};
-
-uint32_t hitGroupIndex(const HitGroup& g) {
-  return 2 + static_cast<uint32_t>(g.intersection) * 4 + static_cast<uint32_t>(g.anyHit);  // after raygen, miss
-}
-
-const char* anyHitFile(AnyHit a) {
-  switch (a) {
-    case AnyHit::Accept: return "anyhit_accept.rahit";
-    case AnyHit::Ignore: return "anyhit_ignore.rahit";
-    case AnyHit::Terminate: return "anyhit_terminate.rahit";
-    case AnyHit::None: break;
-  }
-  return nullptr;
-}
-
+// expensive): raygen, one miss shader, and the scene hit groups of scene_program.h.
 struct CapturePipeline {
   std::shared_ptr<const DescriptorLayout> layout;
   std::unique_ptr<RtPipeline> pipeline;
@@ -53,43 +36,9 @@ RtPipelineDesc captureDesc() {
   RtPipelineDesc d;
   d.raygen.push_back(addShader(d, VK_SHADER_STAGE_RAYGEN_BIT_KHR, "capture.rgen"));
   d.miss.push_back(addShader(d, VK_SHADER_STAGE_MISS_BIT_KHR, "capture.rmiss"));
-  const uint32_t triangleHit = addShader(d, VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "capture_triangle.rchit");
-  const uint32_t sphereHit = addShader(d, VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "capture_sphere.rchit");
-  const uint32_t sphere = addShader(d, VK_SHADER_STAGE_INTERSECTION_BIT_KHR, "intersection_sphere.rint");
-  std::map<AnyHit, uint32_t> anyHits;
-  for (AnyHit a : kAnyHits)
-    if (anyHitFile(a)) anyHits[a] = addShader(d, VK_SHADER_STAGE_ANY_HIT_BIT_KHR, anyHitFile(a));
-  for (IntersectionProgram p : kPrograms)
-    for (AnyHit a : kAnyHits) {
-      HitGroupDesc g;
-      g.closestHit = p == IntersectionProgram::Sphere ? sphereHit : triangleHit;
-      g.intersection = p == IntersectionProgram::Sphere ? sphere : kNoShader;
-      g.anyHit = anyHits.count(a) ? anyHits[a] : kNoShader;
-      d.hit.push_back(g);
-    }
+  addSceneHitGroups(d, addShader(d, VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "capture_triangle.rchit"),
+                    addShader(d, VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "capture_sphere.rchit"));
   return d;
-}
-
-std::vector<uint8_t> recordId(uint32_t id) {
-  std::vector<uint8_t> data(4);
-  std::memcpy(data.data(), &id, 4);
-  return data;
-}
-
-// See shaders/intersection_sphere.rint for the layout.
-std::vector<uint32_t> boxTable(const Scene& scene, std::vector<Aabb>& boxes) {
-  std::vector<uint32_t> blasFirstGeometry, geometryFirstBox;
-  for (const Blas& b : scene.blases) {
-    blasFirstGeometry.push_back(static_cast<uint32_t>(geometryFirstBox.size()));
-    for (const Geometry& g : b.geometries) {
-      geometryFirstBox.push_back(static_cast<uint32_t>(boxes.size()));
-      if (!g.isTriangles()) boxes.insert(boxes.end(), g.aabbs().boxes.begin(), g.aabbs().boxes.end());
-    }
-  }
-  std::vector<uint32_t> table = {static_cast<uint32_t>(scene.instances.size())};
-  for (const Instance& in : scene.instances) table.push_back(blasFirstGeometry.at(in.blas));
-  table.insert(table.end(), geometryFirstBox.begin(), geometryFirstBox.end());
-  return table;
 }
 
 }  // namespace
@@ -116,12 +65,7 @@ std::vector<CaptureRecord> captureScene(Session& session, const Scene& scene) {
   DescriptorSet set(device, shared.layout, bindings);
   const RtPipeline& pipeline = *shared.pipeline;
 
-  SbtDesc sbt;
-  sbt.raygen = {0, {}};
-  for (uint32_t m = 0; m < scene.missCount; ++m) sbt.miss.push_back({1, recordId(m)});
-  for (uint32_t h = 0; h < scene.hitGroups.size(); ++h)
-    sbt.hit.push_back({hitGroupIndex(scene.hitGroups[h]), recordId(h)});
-  Sbt table_(device, pipeline, sbt);
+  Sbt table_(device, pipeline, sceneSbt(scene));
 
   device.submit([&](VkCommandBuffer cmd) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, pipeline.handle());

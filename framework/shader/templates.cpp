@@ -38,8 +38,36 @@ std::string instantiate(std::string_view text, const Substitutions& subs, std::s
   return out;
 }
 
+namespace {
+
+// Replaces each line `#include "file"` by that file of shaders/ (recursively, each file once), so that
+// substitution points inside included files are filled like the rest.
+void expandIncludes(std::string_view name, std::set<std::string>& seen, std::string& out) {
+  if (!seen.insert(std::string(name)).second) return;
+  const std::string_view text = shaderFile(name);
+  size_t pos = 0;
+  while (pos < text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string_view line = text.substr(pos, end - pos);
+    constexpr std::string_view kInclude = "#include \"";
+    if (line.substr(0, kInclude.size()) == kInclude && line.back() == '"') {
+      expandIncludes(line.substr(kInclude.size(), line.size() - kInclude.size() - 1), seen, out);
+    } else {
+      out.append(line);
+      out += '\n';
+    }
+    pos = end + 1;
+  }
+}
+
+}  // namespace
+
 std::string instantiateFile(std::string_view name, const Substitutions& subs) {
-  return instantiate(shaderFile(name), subs, name);
+  std::set<std::string> seen;
+  std::string text;
+  expandIncludes(name, seen, text);
+  return instantiate(text, subs, name);
 }
 
 }  // namespace ser

@@ -25,7 +25,7 @@ std::string_view shaderFile(std::string_view name);
 // value has no point (both are bugs in a case description). `where` names the template in messages.
 std::string instantiate(std::string_view text, const Substitutions& subs, std::string_view where);
 
-// shaderFile + instantiate.
+// shaderFile with its #include "file" lines expanded (each file once), then instantiate.
 std::string instantiateFile(std::string_view name, const Substitutions& subs = {});
 
 }  // namespace ser

@@ -31,6 +31,15 @@ TEST(Templates, UnterminatedPoint) {
   EXPECT_THROW(instantiate("a ${B", {}, "t"), TemplateError);
 }
 
+TEST(Templates, IncludesAreExpandedBeforeSubstitution) {
+  // ser_probe.rgen's ${CONSTRUCT} point lives in the included ser_probe.glsl.
+  const std::string text = instantiateFile("ser_probe.rgen", {{"DIALECT", "NV"}, {"CONSTRUCT", "/*made*/"},
+                                                              {"PROBE_IN_RAYGEN", "1"}});
+  EXPECT_NE(text.find("/*made*/"), std::string::npos);
+  EXPECT_EQ(text.find("#include \"ser_probe.glsl\""), std::string::npos);
+  EXPECT_NE(text.find("struct HitObjectRecord"), std::string::npos);
+}
+
 TEST(Templates, EmbeddedFilesAreThere) {
   EXPECT_NE(shaderFile("smoke.rgen").find("traceRayEXT"), std::string_view::npos);
   try {

@@ -1,0 +1,102 @@
+// ser.<dialect>.<construct>.<getter>.<stage>.<scene>: the hit-object API in both dialects. For every way
+// of making a hit object (trace, record miss, record empty, and NV's record hit / record hit with index),
+// every stage that may use one (ray generation, closest-hit, miss) and every library scene, one dispatch
+// records every getter and executes the object; each getter is its own case, checked on the rays where the
+// specification defines it, against the reference model.
+//
+// Budget: a (dialect, construct, stage, scene) batch shares one dispatch and one pipeline per
+// (dialect, construct, stage); a getter is generated only where at least one ray certainly exercises it.
+#include <map>
+#include <memory>
+
+#include "framework/core/case.h"
+#include "framework/core/session.h"
+#include "framework/reference/trace.h"
+#include "framework/scene/library.h"
+#include "framework/ser/getters.h"
+#include "framework/ser/probe.h"
+
+namespace ser {
+namespace {
+
+constexpr Dialect kDialects[] = {Dialect::Ext, Dialect::Nv};
+constexpr Construct kConstructs[] = {Construct::Trace, Construct::RecordMiss, Construct::RecordEmpty,
+                                     Construct::RecordHit, Construct::RecordHitWithIndex};
+constexpr Stage kStages[] = {Stage::Raygen, Stage::ClosestHit, Stage::Miss};
+
+// Reference outcomes and record-hit inputs of a scene, computed once at generation.
+struct SceneData {
+  const Scene* scene;
+  std::vector<RayOutcome> outcomes;
+  std::map<Construct, std::vector<HitInput>> inputs;
+};
+
+const std::vector<std::unique_ptr<SceneData>>& sceneData() {
+  static const auto data = [] {
+    std::vector<std::unique_ptr<SceneData>> all;
+    for (const Scene& s : sceneLibrary()) {
+      auto d = std::make_unique<SceneData>();
+      d->scene = &s;
+      for (const Ray& r : s.rays) d->outcomes.push_back(traceReference(s, r));
+      for (Construct c : kConstructs) d->inputs[c] = recordHitInputs(s, d->outcomes, c);
+      all.push_back(std::move(d));
+    }
+    return all;
+  }();
+  return data;
+}
+
+Result runGetter(Session& session, const ProbeKey& key, const SceneData& d, const Getter& getter) {
+  const Scene& scene = *d.scene;
+  const std::vector<HitInput>& inputs = d.inputs.at(key.construct);
+  const ProbeResult& result = runProbe(session, key, scene, inputs);
+  Expectations expect;
+  auto errors = std::make_shared<ErrorStats>();
+  size_t rays = 0;
+  for (size_t i = 0; i < scene.rays.size(); ++i) {
+    const HitObjectRecord& got = result.probes[i];
+    const RayExpectation x = expectationFor(key, scene, i, d.outcomes[i], inputs[i], got);
+    const bool ran = got.probed == 1;
+    if (ran != x.probed && !(x.mayProbe && !x.probed)) {
+      expect.mismatch(i, "probe", ran ? "the probe ran in a shader the ray must not reach"
+                                      : std::string("the probe did not run in the ") + stageName(key.stage) + " shader");
+      continue;
+    }
+    if (!ran || !(getter.kinds & kindBit(x.kind))) continue;
+    getter.check({i, scene.rays[i], x, got, result.executions[i]}, expect, *errors);
+    ++rays;
+  }
+  Result r = expect.result();
+  r.message = std::to_string(rays) + " rays, " + r.message;
+  r.errors = errors;
+  return r;
+}
+
+std::vector<Case> hitObjectFamily() {
+  std::vector<Case> cases;
+  for (Dialect dialect : kDialects)
+    for (Construct construct : kConstructs) {
+      if (!constructExists(dialect, construct)) continue;
+      for (Stage stage : kStages) {
+        const ProbeKey key{dialect, construct, stage};
+        for (const auto& d : sceneData()) {
+          unsigned kinds = 0;  // object kinds some ray of the scene certainly produces here
+          for (size_t i = 0; i < d->scene->rays.size(); ++i)
+            kinds |= kindBit(certainKind(key, d->scene->rays[i], d->outcomes[i], d->inputs.at(construct)[i]));
+          for (const Getter& g : hitObjectGetters()) {
+            if ((g.extOnly && dialect != Dialect::Ext) || !(g.kinds & kinds)) continue;
+            const std::string name = std::string("ser.") + dialectName(dialect) + "." + constructName(construct) +
+                                     "." + g.name + "." + stageName(stage) + "." + d->scene->name;
+            const SceneData* data = d.get();
+            cases.push_back({name, {Feature::RayTracingPipeline, dialectFeature(dialect)}, nullptr,
+                             [key, data, &g](Session& s) { return runGetter(s, key, *data, g); }});
+          }
+        }
+      }
+    }
+  return cases;
+}
+
+}  // namespace
+SER_FAMILY(hitObjectFamily);
+}  // namespace ser

@@ -1,0 +1,134 @@
+#include "framework/ser/expectation.h"
+
+#include <algorithm>
+
+#include "framework/reference/outcome.h"
+
+namespace ser {
+
+namespace {
+
+bool allHits(const RayOutcome& o) {
+  return std::all_of(o.acceptable.begin(), o.acceptable.end(), [](const HitRecord& h) { return h.hit; });
+}
+bool allMisses(const RayOutcome& o) {
+  return std::none_of(o.acceptable.begin(), o.acceptable.end(), [](const HitRecord& h) { return h.hit; });
+}
+
+// Whether the probe runs: always in raygen; in closest-hit only when the primary trace hits (and the ray
+// does not skip closest-hit shaders); in miss only when it misses.
+void probeCondition(Stage stage, const Ray& ray, const RayOutcome& o, bool& must, bool& may) {
+  switch (stage) {
+    case Stage::Raygen: must = may = true; return;
+    case Stage::ClosestHit:
+      if (ray.flags & kRaySkipClosestHitShader) { must = may = false; return; }
+      must = allHits(o);
+      may = !allMisses(o);
+      return;
+    case Stage::Miss:
+      must = allMisses(o);
+      may = !allHits(o);
+      return;
+  }
+}
+
+HitRecord identityOf(const HitObjectRecord& g) {
+  HitRecord h;
+  h.hit = g.state & kStateHit;
+  h.instanceIndex = g.instanceId;
+  h.geometryIndex = g.geometryIndex;
+  h.primitiveIndex = g.primitiveIndex;
+  h.hitKind = g.hitKind;
+  return h;
+}
+
+}  // namespace
+
+std::vector<HitInput> recordHitInputs(const Scene& scene, const std::vector<RayOutcome>& outcomes, Construct construct) {
+  std::vector<HitInput> inputs(std::max<size_t>(scene.rays.size(), 1));
+  if (construct != Construct::RecordHit && construct != Construct::RecordHitWithIndex) return inputs;
+  for (size_t i = 0; i < scene.rays.size(); ++i) {
+    const RayOutcome& o = outcomes.at(i);
+    if (o.ambiguous() || !o.acceptable[0].hit) continue;
+    const HitRecord& h = o.acceptable[0];
+    HitInput& in = inputs[i];
+    in.instanceId = static_cast<int32_t>(h.instanceIndex);
+    in.primitiveId = static_cast<int32_t>(h.primitiveIndex);
+    in.geometryIndex = static_cast<int32_t>(h.geometryIndex);
+    in.hitKind = h.hitKind;
+    in.sbtRecordIndex = h.sbtRecordIndex;
+    if (construct == Construct::RecordHitWithIndex) {
+      const uint32_t n = static_cast<uint32_t>(scene.hitGroups.size());
+      const uint32_t other = (h.sbtRecordIndex + 1) % n;
+      if (scene.hitGroups[other].intersection == scene.hitGroups[h.sbtRecordIndex].intersection)
+        in.sbtRecordIndex = other;
+    }
+    in.valid = 1;
+    in.t = static_cast<float>(h.t);
+    for (uint32_t k = 0; k < h.attributeCount; ++k) in.attributes[k] = static_cast<float>(h.attributes[k]);
+  }
+  return inputs;
+}
+
+RayExpectation expectationFor(const ProbeKey& key, const Scene& scene, size_t i, const RayOutcome& outcome,
+                              const HitInput& input, const HitObjectRecord& got) {
+  const Ray& ray = scene.rays[i];
+  RayExpectation e;
+  probeCondition(key.stage, ray, outcome, e.probed, e.mayProbe);
+  switch (key.construct) {
+    case Construct::RecordEmpty: e.kind = ObjectKind::Empty; return e;
+    case Construct::RecordMiss:
+      e.kind = ObjectKind::Miss;
+      e.expected.missIndex = ray.missIndex & 0xFFFF;
+      e.tMax = ray.tMax;
+      return e;
+    case Construct::RecordHit:
+    case Construct::RecordHitWithIndex: {
+      if (!input.valid) { e.kind = ObjectKind::Empty; return e; }
+      e.kind = ObjectKind::Hit;
+      e.expected = outcome.acceptable[0];
+      e.tol = tolerancesFor(scene, ray, e.expected);
+      e.expected.sbtRecordIndex = input.sbtRecordIndex;
+      // The hit object's t is the tMax given to record-hit: exactly the float passed.
+      e.exactTMax = true;
+      e.tMax = input.t;
+      e.expected.t = input.t;
+      return e;
+    }
+    case Construct::Trace: break;
+  }
+  // Trace: the outcome the implementation chose, if it is an acceptable one, else the primary outcome.
+  const HitRecord identity = identityOf(got);
+  const HitRecord* chosen = &outcome.acceptable[0];
+  for (const HitRecord& a : outcome.acceptable)
+    if (sameOutcome(a, identity)) { chosen = &a; break; }
+  e.expected = *chosen;
+  if (e.expected.hit) {
+    e.kind = ObjectKind::Hit;
+    e.tol = tolerancesFor(scene, ray, e.expected);
+  } else {
+    e.kind = ObjectKind::Miss;
+    e.tMax = ray.tMax;
+  }
+  return e;
+}
+
+ObjectKind certainKind(const ProbeKey& key, const Ray& ray, const RayOutcome& outcome, const HitInput& input) {
+  bool must = false, may = false;
+  probeCondition(key.stage, ray, outcome, must, may);
+  (void)may;
+  if (!must) return ObjectKind::Unknown;
+  switch (key.construct) {
+    case Construct::RecordEmpty: return ObjectKind::Empty;
+    case Construct::RecordMiss: return ObjectKind::Miss;
+    case Construct::RecordHit:
+    case Construct::RecordHitWithIndex: return input.valid ? ObjectKind::Hit : ObjectKind::Empty;
+    case Construct::Trace:
+      if (allHits(outcome)) return ObjectKind::Hit;
+      if (allMisses(outcome)) return ObjectKind::Miss;
+      return ObjectKind::Unknown;
+  }
+  return ObjectKind::Unknown;
+}
+
+}  // namespace ser

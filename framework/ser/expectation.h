@@ -1,0 +1,39 @@
+// What the reference model says one ray's hit object must be, for a given probe (construction, stage).
+#pragma once
+
+#include <vector>
+
+#include "framework/reference/hit_record.h"
+#include "framework/reference/tolerance.h"
+#include "framework/scene/scene.h"
+#include "framework/ser/probe.h"
+
+namespace ser {
+
+enum class ObjectKind { Unknown, Empty, Miss, Hit };
+
+struct RayExpectation {
+  bool probed = false;     // the probe must have run for this ray
+  bool mayProbe = false;   // it may have run (ambiguous primary hit/miss in the closest-hit and miss stages)
+  ObjectKind kind = ObjectKind::Unknown;
+  HitRecord expected;      // Hit: every field; Miss: missIndex
+  Tolerances tol;
+  bool exactTMax = false;  // record-hit passes t itself as tMax: it must come back bit-exact
+  float tMax = 0;          // when exactTMax, or for a miss
+};
+
+// The record-hit inputs of every ray: the reference's hit for rays with exactly one acceptable outcome
+// that is a hit; invalid (the object stays empty) elsewhere. With-index uses another hit group record of the
+// same intersection type, so executing it proves the index was honoured.
+std::vector<HitInput> recordHitInputs(const Scene& scene, const std::vector<RayOutcome>& outcomes, Construct construct);
+
+// The expectation for ray i, given what the probe returned (used only to pick, among equally acceptable
+// outcomes of an ambiguous ray, the one the implementation chose).
+RayExpectation expectationFor(const ProbeKey& key, const Scene& scene, size_t i, const RayOutcome& outcome,
+                              const HitInput& input, const HitObjectRecord& got);
+
+// Cheap generation-time view: which object kinds ray i certainly produces in this probe (Unknown when it
+// depends on float precision or traversal order, or when the probe may not run).
+ObjectKind certainKind(const ProbeKey& key, const Ray& ray, const RayOutcome& outcome, const HitInput& input);
+
+}  // namespace ser

@@ -1,0 +1,35 @@
+// The checks of the hit-object families: one per getter (or execute), each defined only for the object
+// kinds the specification defines it for ("Getters are only defined for values that were encoded").
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "framework/capture/capture.h"
+#include "framework/compare/error_stats.h"
+#include "framework/compare/expectations.h"
+#include "framework/ser/expectation.h"
+
+namespace ser {
+
+enum KindMask : unsigned { kHitKind = 1, kMissKind = 2, kEmptyKind = 4, kAllKinds = 7 };
+
+struct CheckInput {
+  size_t index;
+  const Ray& ray;
+  const RayExpectation& expect;
+  const HitObjectRecord& got;
+  const CaptureRecord& executed;
+};
+
+struct Getter {
+  const char* name;  // snake_case of the function under test: "instance_custom_index", "execute"
+  unsigned kinds;    // the object kinds it is checked on
+  bool extOnly;      // hitObjectGetRayFlagsEXT has no NV form
+  void (*check)(const CheckInput& in, Expectations& expect, ErrorStats& errors);
+};
+
+const std::vector<Getter>& hitObjectGetters();
+unsigned kindBit(ObjectKind k);
+
+}  // namespace ser

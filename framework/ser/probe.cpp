@@ -1,0 +1,179 @@
+#include "framework/ser/probe.h"
+
+#include <memory>
+
+#include "framework/capture/scene_program.h"
+#include "framework/core/session.h"
+#include "framework/vk/accel.h"
+#include "framework/vk/descriptors.h"
+#include "framework/vk/shader_layout.h"
+#include "framework/vk/shader_program.h"
+
+namespace ser {
+
+const char* dialectName(Dialect d) { return d == Dialect::Ext ? "ext" : "nv"; }
+
+const char* constructName(Construct c) {
+  switch (c) {
+    case Construct::Trace: return "trace";
+    case Construct::RecordMiss: return "record_miss";
+    case Construct::RecordEmpty: return "record_empty";
+    case Construct::RecordHit: return "record_hit";
+    case Construct::RecordHitWithIndex: return "record_hit_with_index";
+  }
+  return "?";
+}
+
+const char* stageName(Stage s) {
+  switch (s) {
+    case Stage::Raygen: return "raygen";
+    case Stage::ClosestHit: return "closest_hit";
+    case Stage::Miss: return "miss";
+  }
+  return "?";
+}
+
+bool constructExists(Dialect d, Construct c) {
+  // hitObjectRecordHitNV and hitObjectRecordHitWithIndexNV have no EXT form (the EXT records hits from
+  // ray queries instead).
+  return d == Dialect::Nv || (c != Construct::RecordHit && c != Construct::RecordHitWithIndex);
+}
+
+Feature dialectFeature(Dialect d) { return d == Dialect::Ext ? Feature::SerExt : Feature::SerNv; }
+
+std::string ProbeKey::name() const {
+  return std::string(dialectName(dialect)) + "." + constructName(construct) + "." + stageName(stage);
+}
+
+namespace {
+
+// The GLSL that makes hit object `h` for ray `r` (ser_probe.glsl's ${CONSTRUCT}). The trace payload is
+// location 3; record-hit takes its values from hitInputs[i] and the attributes from the attribute variables.
+std::string constructCode(Construct c) {
+  switch (c) {
+    case Construct::Trace:
+      return "hoTraceRay(h, tlas, r.flags, r.cullMask, r.sbtOffset, r.sbtStride, r.missIndex, r.origin, r.tMin, "
+             "r.direction, r.tMax, 3);";
+    case Construct::RecordMiss:
+      return "hoRecordMiss(h, r.flags, r.missIndex & 0xFFFFu, r.origin, r.tMin, r.direction, r.tMax);";
+    case Construct::RecordEmpty: return "hoRecordEmpty(h);";
+    case Construct::RecordHit:
+    case Construct::RecordHitWithIndex: {
+      const std::string sbt = c == Construct::RecordHit ? "r.sbtOffset, r.sbtStride" : "hit.sbtRecordIndex";
+      const std::string fn = c == Construct::RecordHit ? "hoRecordHit" : "hoRecordHitWithIndex";
+      const std::string args = "(h, tlas, hit.instanceId, hit.primitiveId, hit.geometryIndex, hit.hitKind, " + sbt +
+                               ", r.origin, r.tMin, r.direction, hit.t, ";
+      return "if (hit.valid != 0u) {\n"
+             "    if (isTriangleKind(hit.hitKind)) {\n"
+             "      triangleAttributes = hit.attributes.xy;\n"
+             "      " + fn + args + "0);\n"
+             "    } else {\n"
+             "      sphereAttributes = hit.attributes.xyz;\n"
+             "      " + fn + args + "1);\n"
+             "    }\n"
+             "  }";
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+uint32_t probeRecursionDepth(const ProbeKey& key) {
+  // raygen probe: its trace and execute are depth 1. Closest-hit / miss probe: under the primary trace.
+  return key.stage == Stage::Raygen ? 1 : 2;
+}
+
+std::vector<ProbeShader> probeShaders(const ProbeKey& key) {
+  Substitutions common = {{"DIALECT", key.dialect == Dialect::Ext ? "EXT" : "NV"},
+                          {"CONSTRUCT", constructCode(key.construct)}};
+  auto with = [&](const char* point, bool on) {
+    Substitutions s = common;
+    s[point] = on ? "1" : "0";
+    return s;
+  };
+  return {
+      {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_probe.rgen", with("PROBE_IN_RAYGEN", key.stage == Stage::Raygen)},
+      {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_probe.rmiss", with("PROBE_IN_MISS", key.stage == Stage::Miss)},
+      {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_probe_triangle.rchit",
+       with("PROBE_IN_CLOSEST_HIT", key.stage == Stage::ClosestHit)},
+      {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_probe_sphere.rchit",
+       with("PROBE_IN_CLOSEST_HIT", key.stage == Stage::ClosestHit)},
+  };
+}
+
+namespace {
+
+// The layout every probe shares: 0 TLAS, 1 rays, 2 executions, 3 box table, 4 boxes, 5 probes, 6 hit inputs.
+Bindings probeBindings(VkAccelerationStructureKHR tlas, const Buffer& rays, const Buffer& executions,
+                       const Buffer& table, const Buffer& boxes, const Buffer& probes, const Buffer& inputs) {
+  return Bindings()
+      .accelerationStructure(0, tlas)
+      .storageBuffer(1, rays)
+      .storageBuffer(2, executions)
+      .storageBuffer(3, table)
+      .storageBuffer(4, boxes)
+      .storageBuffer(5, probes)
+      .storageBuffer(6, inputs);
+}
+
+struct ProbePipeline {
+  std::shared_ptr<const DescriptorLayout> layout;
+  std::unique_ptr<RtPipeline> pipeline;
+};
+
+RtPipelineDesc probeDesc(const ProbeKey& key) {
+  const auto shaders = probeShaders(key);
+  RtPipelineDesc d;
+  d.maxRecursionDepth = probeRecursionDepth(key);
+  d.raygen.push_back(addShader(d, shaders[0].stage, shaders[0].file, shaders[0].subs));
+  d.miss.push_back(addShader(d, shaders[1].stage, shaders[1].file, shaders[1].subs));
+  addSceneHitGroups(d, addShader(d, shaders[2].stage, shaders[2].file, shaders[2].subs),
+                    addShader(d, shaders[3].stage, shaders[3].file, shaders[3].subs));
+  return d;
+}
+
+}  // namespace
+
+const ProbeResult& runProbe(Session& session, const ProbeKey& key, const Scene& scene,
+                            const std::vector<HitInput>& inputs) {
+  return session.shared<ProbeResult>("probe.result." + key.name() + "." + scene.name, [&] {
+    Device& device = session.device({Feature::RayTracingPipeline, dialectFeature(key.dialect)});
+    SceneAccel accel(device, scene);
+    constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    const size_t n = std::max<size_t>(scene.rays.size(), 1);
+    Buffer rays = makeBuffer(device, std::span<const Ray>(scene.rays), kStorage);
+    Buffer executions(device, sizeof(CaptureRecord) * n, kStorage);
+    Buffer probes(device, sizeof(HitObjectRecord) * n, kStorage);
+    executions.fill(0);
+    probes.fill(0);
+    std::vector<Aabb> boxes;
+    const std::vector<uint32_t> table = boxTable(scene, boxes);
+    Buffer tableBuffer = makeBuffer(device, std::span<const uint32_t>(table), kStorage);
+    Buffer boxBuffer = makeBuffer(device, std::span<const Aabb>(boxes), kStorage);
+    Buffer inputBuffer = makeBuffer(device, std::span<const HitInput>(inputs), kStorage);
+    const Bindings bindings = probeBindings(accel.tlas(), rays, executions, tableBuffer, boxBuffer, probes, inputBuffer);
+
+    auto& shared = session.shared<ProbePipeline>("probe.pipeline." + key.name(), [&] {
+      auto p = std::make_unique<ProbePipeline>();
+      p->layout = std::make_shared<DescriptorLayout>(device, bindings);
+      p->pipeline = std::make_unique<RtPipeline>(device, probeDesc(key), p->layout->pipelineLayout());
+      return p;
+    });
+    DescriptorSet set(device, shared.layout, bindings);
+    Sbt sbt(device, *shared.pipeline, sceneSbt(scene));
+    device.submit([&](VkCommandBuffer cmd) {
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, shared.pipeline->handle());
+      set.bind(cmd);
+      traceRays(cmd, sbt, static_cast<uint32_t>(scene.rays.size()));
+    });
+    auto result = std::make_unique<ProbeResult>();
+    result->probes = probes.read<HitObjectRecord>();
+    result->executions = executions.read<CaptureRecord>();
+    result->probes.resize(scene.rays.size());
+    result->executions.resize(scene.rays.size());
+    return result;
+  });
+}
+
+}  // namespace ser

@@ -1,0 +1,100 @@
+// The SER hit-object probe: one pipeline per (dialect, construction, stage), shared by every scene, that
+// makes a hit object for each ray, records every getter and executes it (shaders/ser_probe*.glsl).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "framework/capture/capture.h"
+#include "framework/scene/scene.h"
+#include "framework/shader/templates.h"
+#include "framework/vk/features.h"
+
+#include <volk.h>
+
+namespace ser {
+
+class Session;
+
+enum class Dialect { Ext, Nv };
+// How the hit object is made.
+enum class Construct { Trace, RecordMiss, RecordEmpty, RecordHit, RecordHitWithIndex };
+// The stage that makes and uses it.
+enum class Stage { Raygen, ClosestHit, Miss };
+
+const char* dialectName(Dialect d);      // "ext", "nv"
+const char* constructName(Construct c);  // "trace", "record_miss", ...
+const char* stageName(Stage s);          // "raygen", "closest_hit", "miss"
+bool constructExists(Dialect d, Construct c);  // record-hit forms are NV only
+Feature dialectFeature(Dialect d);
+
+struct ProbeKey {
+  Dialect dialect;
+  Construct construct;
+  Stage stage;
+  std::string name() const;  // "nv.trace.raygen"
+};
+
+// shaders/ser_probe.glsl: HitObjectRecord (scalar layout).
+struct HitObjectRecord {
+  uint32_t probed;
+  uint32_t state;  // kStateHit | kStateMiss | kStateEmpty
+  uint32_t instanceId;
+  uint32_t instanceCustomIndex;
+  uint32_t geometryIndex;
+  uint32_t primitiveIndex;
+  uint32_t hitKind;
+  uint32_t sbtRecordIndex;
+  uint32_t rayFlags;
+  uint32_t shaderRecordId;
+  float tMin;
+  float tMax;
+  float worldOrigin[3];
+  float worldDirection[3];
+  float objectOrigin[3];
+  float objectDirection[3];
+  float objectToWorld[4][3];
+  float worldToObject[4][3];
+  float attributes[4];
+};
+static_assert(sizeof(HitObjectRecord) == 208);
+static_assert(offsetof(HitObjectRecord, tMin) == 40);
+static_assert(offsetof(HitObjectRecord, objectToWorld) == 96);
+static_assert(offsetof(HitObjectRecord, attributes) == 192);
+inline constexpr uint32_t kStateHit = 1, kStateMiss = 2, kStateEmpty = 4;
+
+// shaders/ser_probe.glsl: HitInput, what record-hit encodes.
+struct HitInput {
+  int32_t instanceId;
+  int32_t primitiveId;
+  int32_t geometryIndex;
+  uint32_t hitKind;
+  uint32_t sbtRecordIndex;
+  uint32_t valid;
+  float t;
+  float pad;
+  float attributes[4];
+};
+static_assert(sizeof(HitInput) == 48);
+
+struct ProbeResult {
+  std::vector<HitObjectRecord> probes;
+  std::vector<CaptureRecord> executions;
+};
+
+// The shader files and substitutions of the probe pipeline: what is compiled (also without a device).
+struct ProbeShader {
+  VkShaderStageFlagBits stage;
+  std::string file;
+  Substitutions subs;
+};
+std::vector<ProbeShader> probeShaders(const ProbeKey& key);
+uint32_t probeRecursionDepth(const ProbeKey& key);
+
+// Runs the probe over every ray of `scene` (record-hit inputs from `inputs`, one per ray). The result is
+// cached in the session, so every case of one (key, scene) batch shares one dispatch.
+const ProbeResult& runProbe(Session& session, const ProbeKey& key, const Scene& scene,
+                            const std::vector<HitInput>& inputs);
+
+}  // namespace ser

@@ -1,0 +1,130 @@
+// The hit-object probe shared by every stage of the SER probe pipeline: make a hit object for ray i as the
+// construction code (CONSTRUCT point below) says, write everything its getters return (HitObjectRecord, mirrored in
+// framework/ser/probe.h), then execute it; the executed closest-hit or miss writes a CaptureRecord.
+//
+// Bindings: 0 TLAS, 1 rays, 2 execution records, 3-4 sphere boxes (intersection_sphere.rint),
+// 5 hit-object records, 6 hit inputs (what record-hit encodes).
+//
+// The including shader defines PROBE_HERE to 1 in the one stage that probes. The others see only the
+// records: they use no SER at all (and glslang 16.6 emits an unused hitObjectAttribute variable without
+// the SER capability, which spirv-val rightly rejects).
+#extension GL_EXT_buffer_reference : require
+#extension GL_EXT_buffer_reference_uvec2 : require
+#include "ray_input.glsl"
+#include "capture.glsl"
+#if PROBE_HERE
+#include "ser_dialect.glsl"
+#endif
+
+struct HitObjectRecord {
+  uint probed;        // 1 once the probe ran for this ray
+  uint state;         // bit 0 IsHit, bit 1 IsMiss, bit 2 IsEmpty
+  uint instanceId;
+  uint instanceCustomIndex;
+  uint geometryIndex;
+  uint primitiveIndex;
+  uint hitKind;
+  uint sbtRecordIndex;
+  uint rayFlags;
+  uint shaderRecordId;  // first word of the SBT record, read through the shader record buffer handle
+  float tMin;
+  float tMax;
+  vec3 worldOrigin;
+  vec3 worldDirection;
+  vec3 objectOrigin;
+  vec3 objectDirection;
+  mat4x3 objectToWorld;
+  mat4x3 worldToObject;
+  vec4 attributes;
+};
+
+// What record-hit encodes for a ray: the reference model's hit.
+struct HitInput {
+  int instanceId;
+  int primitiveId;
+  int geometryIndex;
+  uint hitKind;
+  uint sbtRecordIndex;
+  uint valid;
+  float t;
+  float pad;
+  vec4 attributes;
+};
+
+struct ProbePayload {
+  uint mode;  // PROBE: the shader receiving it runs the probe; CAPTURE: it records the execution
+};
+const uint PROBE = 1u;
+const uint CAPTURE = 2u;
+
+layout(set = 0, binding = 0) uniform accelerationStructureEXT tlas;
+layout(set = 0, binding = 1, scalar) readonly buffer Rays { RayInput rays[]; };
+layout(set = 0, binding = 2, scalar) buffer Executions { CaptureRecord executions[]; };
+layout(set = 0, binding = 5, scalar) buffer Probes { HitObjectRecord probes[]; };
+layout(set = 0, binding = 6, scalar) readonly buffer HitInputs { HitInput hitInputs[]; };
+layout(buffer_reference, std430) readonly buffer ShaderRecordRef { uint id; };
+
+#if PROBE_HERE
+layout(location = 0) hitObjectAttribute vec2 triangleAttributes;
+layout(location = 1) hitObjectAttribute vec3 sphereAttributes;
+
+bool isTriangleKind(uint kind) { return kind == 0xFEu || kind == 0xFFu; }
+
+void recordGetters(uint i, HitObject h) {
+  HitObjectRecord p;
+  p.probed = 1u;
+  p.state = (hoIsHit(h) ? 1u : 0u) | (hoIsMiss(h) ? 2u : 0u) | (hoIsEmpty(h) ? 4u : 0u);
+  p.instanceId = 0u; p.instanceCustomIndex = 0u; p.geometryIndex = 0u; p.primitiveIndex = 0u; p.hitKind = 0u;
+  p.sbtRecordIndex = 0u; p.rayFlags = 0u; p.shaderRecordId = 0u; p.tMin = 0.0; p.tMax = 0.0;
+  p.worldOrigin = vec3(0.0); p.worldDirection = vec3(0.0); p.objectOrigin = vec3(0.0); p.objectDirection = vec3(0.0);
+  p.objectToWorld = mat4x3(0.0); p.worldToObject = mat4x3(0.0); p.attributes = vec4(0.0);
+  // Getters are only defined for what was encoded: nothing for an empty object, ray values and the SBT
+  // record for a miss, everything for a hit.
+  if (hoIsHit(h) || hoIsMiss(h)) {
+    p.tMin = hoGetRayTMin(h);
+    p.tMax = hoGetRayTMax(h);
+    p.worldOrigin = hoGetWorldRayOrigin(h);
+    p.worldDirection = hoGetWorldRayDirection(h);
+    p.sbtRecordIndex = hoGetSbtRecordIndex(h);
+    p.shaderRecordId = ShaderRecordRef(hoGetShaderRecordBufferHandle(h)).id;
+#if defined(SER_EXT)
+    p.rayFlags = hoGetRayFlags(h);
+#endif
+  }
+  if (hoIsHit(h)) {
+    p.instanceId = uint(hoGetInstanceId(h));
+    p.instanceCustomIndex = uint(hoGetInstanceCustomIndex(h));
+    p.geometryIndex = uint(hoGetGeometryIndex(h));
+    p.primitiveIndex = uint(hoGetPrimitiveIndex(h));
+    p.hitKind = hoGetHitKind(h);
+    p.objectOrigin = hoGetObjectRayOrigin(h);
+    p.objectDirection = hoGetObjectRayDirection(h);
+    p.objectToWorld = hoGetObjectToWorld(h);
+    p.worldToObject = hoGetWorldToObject(h);
+    if (isTriangleKind(p.hitKind)) {
+      hoGetAttributes(h, 0);
+      p.attributes = vec4(triangleAttributes, 0.0, 0.0);
+    } else {
+      hoGetAttributes(h, 1);
+      p.attributes = vec4(sphereAttributes, 0.0);
+    }
+  }
+  probes[i] = p;
+}
+
+// Makes the hit object for ray i, records its getters and executes it with a payload that
+// tells the executed shader to capture.
+layout(location = 2) rayPayloadEXT ProbePayload executePayload;
+layout(location = 3) rayPayloadEXT ProbePayload tracePayload;
+
+void probeRay(uint i) {
+  const RayInput r = rays[i];
+  const HitInput hit = hitInputs[i];
+  HitObject h;
+  hoRecordEmpty(h);
+  ${CONSTRUCT}
+  recordGetters(i, h);
+  executePayload.mode = CAPTURE;
+  hoExecute(h, 2);
+}
+#endif  // PROBE_HERE
