@@ -1,7 +1,15 @@
-add_executable(ser-suite main.cpp gtest_adapter.cpp report.cpp)
-target_include_directories(ser-suite PRIVATE ${PROJECT_SOURCE_DIR})
+find_package(PNG REQUIRED)
+
+# Everything of the runner but main(), so that its unit tests link the same code.
+add_library(ser_runner STATIC baseline.cpp child.cpp child_protocol.cpp fault_inject.cpp gtest_adapter.cpp
+  html_report.cpp input_error.cpp isolated_run.cpp junit_report.cpp merge.cpp png_image.cpp progress.cpp
+  record.cpp report.cpp results_file.cpp selection.cpp supervisor.cpp)
+target_include_directories(ser_runner PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ser_runner PUBLIC ser_framework GTest::gtest nlohmann_json::nlohmann_json PNG::PNG)
+
+add_executable(ser-suite main.cpp)
 # Cases register themselves from static initializers: link their objects whole.
-target_link_libraries(ser-suite PRIVATE ser_cases ser_framework GTest::gtest CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(ser-suite PRIVATE ser_cases ser_runner CLI11::CLI11)
 set_target_properties(ser-suite PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 # The suite itself on the default device (lavapipe), validation required: every case must be Pass or
@@ -15,3 +23,11 @@ foreach(t IN LISTS SER_RUNNER_TESTS)
   add_test(NAME runner/${n} COMMAND bash ${t} $<TARGET_FILE:ser-suite>)
   set_tests_properties(runner/${n} PROPERTIES ENVIRONMENT "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json")
 endforeach()
+
+# Unit tests of the runner's parts (parsers, reports, the child protocol).
+file(GLOB SER_RUNNER_UNIT_TESTS CONFIGURE_DEPENDS tests/*.cpp)
+if(SER_RUNNER_UNIT_TESTS)
+  add_executable(runner_tests ${SER_RUNNER_UNIT_TESTS})
+  target_link_libraries(runner_tests PRIVATE ser_runner GTest::gtest_main)
+  gtest_discover_tests(runner_tests TEST_PREFIX "runner/" DISCOVERY_MODE PRE_TEST)
+endif()

@@ -1,12 +1,14 @@
 #include "runner/gtest_adapter.h"
 
 #include <chrono>
-#include <iostream>
+#include <deque>
 #include <map>
 
 #include <gtest/gtest.h>
 
+#include "framework/compare/error_stats.h"
 #include "framework/core/session.h"
+#include "framework/vk/validation.h"
 
 namespace ser {
 
@@ -38,35 +40,45 @@ class CaseTest : public testing::Test {
   const Case& case_;
 };
 
-class ReportListener : public testing::EmptyTestEventListener {
+class SinkListener : public testing::EmptyTestEventListener {
  public:
-  explicit ReportListener(Report& report) : report_(report) {}
-  void OnTestStart(const testing::TestInfo&) override { start_ = std::chrono::steady_clock::now(); }
+  explicit SinkListener(CaseSink& sink) : sink_(sink) {}
+  void OnTestStart(const testing::TestInfo& info) override {
+    validationBefore_ = ValidationLog::get().totalErrors();
+    sink_.started(std::string(info.test_suite_name()) + "." + info.name());
+    start_ = std::chrono::steady_clock::now();
+  }
   void OnTestEnd(const testing::TestInfo& info) override {
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const std::string name = std::string(info.test_suite_name()) + "." + info.name();
-    Result r;
-    auto it = results().find(name);
-    if (it != results().end()) r = it->second;
+    CaseRecord record;
+    record.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    record.name = std::string(info.test_suite_name()) + "." + info.name();
+    auto it = results().find(record.name);
+    if (it != results().end()) record.result = it->second;
     // A failure GoogleTest saw that the case did not report (an assertion in case code) still fails it.
-    if (info.result()->Failed() && !isFailure(r.status)) {
+    if (info.result()->Failed() && !isFailure(record.result.status)) {
       std::string msg;
       for (int i = 0; i < info.result()->total_part_count(); ++i)
         if (info.result()->GetTestPartResult(i).failed()) msg += info.result()->GetTestPartResult(i).message();
-      r = Result::fail(msg);
+      record.result = Result::fail(msg);
     }
-    report_.add(name, r, seconds);
+    if (record.result.errors) record.errors = record.result.errors->json();
+    record.validationErrors = ValidationLog::get().totalErrors() - validationBefore_;
+    sink_.finished(record);
   }
 
  private:
-  Report& report_;
+  CaseSink& sink_;
   std::chrono::steady_clock::time_point start_;
+  size_t validationBefore_ = 0;
 };
 
 }  // namespace
 
-void runWithGoogleTest(Session& session, const std::vector<const Case*>& cases, Report& report) {
+void runWithGoogleTest(Session& session, const std::vector<const Case*>& cases, CaseSink& sink,
+                       const std::vector<FaultRule>& faults, int attempt) {
+  std::deque<Case> faulty;  // the replaced cases; they must outlive RUN_ALL_TESTS
   for (const Case* c : cases) {
+    if (auto fault = faultFor(faults, c->name)) c = &faulty.emplace_back(withFault(*c, *fault, attempt));
     const size_t dot = c->name.rfind('.');
     const std::string suite = dot == std::string::npos ? "ser" : c->name.substr(0, dot);
     const std::string test = dot == std::string::npos ? c->name : c->name.substr(dot + 1);
@@ -74,8 +86,8 @@ void runWithGoogleTest(Session& session, const std::vector<const Case*>& cases, 
                           [&session, c]() -> testing::Test* { return new CaseTest(session, *c); });
   }
   auto& listeners = testing::UnitTest::GetInstance()->listeners();
-  delete listeners.Release(listeners.default_result_printer());  // the Report prints one line per case
-  listeners.Append(new ReportListener(report));
+  delete listeners.Release(listeners.default_result_printer());  // the sink prints one line per case
+  listeners.Append(new SinkListener(sink));
   (void)RUN_ALL_TESTS();
 }
 

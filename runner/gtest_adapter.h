@@ -1,16 +1,28 @@
 // Registers each selected case as a GoogleTest test (suite = name up to the last dot, test = the rest, so
-// the GoogleTest full name is exactly the case name) and runs them, feeding each result to the Report.
+// the GoogleTest full name is exactly the case name) and runs them, handing each result to a CaseSink:
+// the single-process mode's report, or the child's messages to the isolating parent (child.h).
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "framework/core/case.h"
-#include "runner/report.h"
+#include "runner/fault_inject.h"
+#include "runner/record.h"
 
 namespace ser {
 
 class Session;
 
-void runWithGoogleTest(Session& session, const std::vector<const Case*>& cases, Report& report);
+class CaseSink {
+ public:
+  virtual ~CaseSink() = default;
+  virtual void started(const std::string& name) { (void)name; }
+  virtual void finished(const CaseRecord& record) = 0;
+};
+
+// `faults` (fault_inject.h) replace the matching cases; `attempt` is 0 except in the runner's retries.
+void runWithGoogleTest(Session& session, const std::vector<const Case*>& cases, CaseSink& sink,
+                       const std::vector<FaultRule>& faults = {}, int attempt = 0);
 
 }  // namespace ser

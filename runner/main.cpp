@@ -1,7 +1,17 @@
 // ser-suite: the suite's command line. Cases are GoogleTest tests (so --gtest_filter, sharding through
 // GTEST_TOTAL_SHARDS/GTEST_SHARD_INDEX and --gtest_output=xml work as usual); this adds the device
-// report, the suite's own statuses, --list/--filter/--device/--json and the closing summary.
+// report, the suite's own statuses, selection, reports and the closing summary.
+//
+// Three modes, one binary (so that the bundle ships one program and children are the parent's own code):
+//   single process (the default): every case in this process, as GoogleTest runs them;
+//   isolating (--isolate, or any flag that needs it): cases in child processes, crash and hang proof,
+//     with results files, resume, retries and baselines (isolated_run.h);
+//   --merge FILE...: the results files of shards made into one report.
+// The child mode (--child NAME...) is internal: the isolating parent starts it.
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -13,9 +23,57 @@
 #include "framework/core/filter.h"
 #include "framework/core/session.h"
 #include "framework/vk/instance.h"
+#include "framework/vk/validation.h"
+#include "runner/child.h"
 #include "runner/exit_codes.h"
 #include "runner/gtest_adapter.h"
+#include "runner/html_report.h"
+#include "runner/input_error.h"
+#include "runner/isolated_run.h"
+#include "runner/junit_report.h"
+#include "runner/merge.h"
 #include "runner/report.h"
+#include "runner/selection.h"
+
+namespace {
+
+struct Outputs {
+  std::string json, junit, html;
+};
+
+// Prints the summary (and, unless the single-process mode, the verdicts against the baseline), writes
+// the reports and returns the exit status: 0 exactly when the results match the baseline (no baseline:
+// nothing failed, flakes aside).
+int finish(ser::Report& report, const ser::Baseline& baseline, bool baselineGiven, bool verdicts,
+           const Outputs& outputs) {
+  report.sortByName();
+  report.printSummary(std::cout);
+  const bool matches = verdicts ? report.printVerdicts(std::cout, baseline) : !report.anyFailure();
+  std::cout.flush();
+  const ser::Baseline* b = baselineGiven ? &baseline : nullptr;
+  for (const auto& [path, ok] : {std::pair{outputs.json, outputs.json.empty() || report.writeJson(outputs.json, b)},
+                                 std::pair{outputs.junit, outputs.junit.empty() || ser::writeJunit(outputs.junit, report, b)},
+                                 std::pair{outputs.html, outputs.html.empty() || ser::writeHtml(outputs.html, report, b)}})
+    if (!ok) {
+      std::cerr << "ser-suite: error: cannot write " << path << "\n";
+      return ser::kExitBadInput;
+    }
+  return matches ? ser::kExitOk : ser::kExitFailures;
+}
+
+class PrintingSink : public ser::CaseSink {
+ public:
+  explicit PrintingSink(ser::Report& report) : report_(report) {}
+  void finished(const ser::CaseRecord& record) override {
+    ser::printCaseLine(std::cout, record);
+    report_.add(record);
+  }
+
+ private:
+  ser::Report& report_;
+};
+
+}  // namespace
 
 int main(int argc, char** argv) {
   // GoogleTest would take --help for itself: ours comes first (GoogleTest's own: --gtest_help).
@@ -27,68 +85,165 @@ int main(int argc, char** argv) {
   CLI::App app{"Vulkan Shader Execution Reordering conformance suite", "ser-suite"};
   app.usage("usage: ser-suite [OPTIONS] [--gtest_* flags]");
   app.footer("GoogleTest's flags (--gtest_filter, --gtest_output=xml:FILE, sharding through GTEST_TOTAL_SHARDS and "
-             "GTEST_SHARD_INDEX) apply too: --gtest_help lists them. Exit status: 0 nothing failed, 1 a case "
-             "failed, 2 bad usage, 3 no Vulkan device, 4 no case selected, 5 bad input or output file.");
-  bool list = false, measure = false;
-  std::string filter = "*", device, json, validation = "auto";
+             "GTEST_SHARD_INDEX) apply too: --gtest_help lists them. Exit status: 0 nothing failed (isolating mode: "
+             "the results match the baseline), 1 a case failed, 2 bad usage, 3 no Vulkan device, 4 no case "
+             "selected, 5 bad input or output file.");
+  bool list = false, measure = false, isolate = false, child = false;
+  std::string filter = "*", device, validation = "auto", shard, fails, flakes, skips, results, resume;
+  Outputs outputs;
+  std::vector<std::string> caselists, merge, childCases;
+  unsigned jobs = 1;
+  size_t batchSize = 100;
+  double timeout = 60;
+  int retries = 1, attempt = 0;
   app.add_flag("--list", list, "print the names of the selected cases, one per line, and exit");
   app.add_option("--filter", filter, "GoogleTest-style filter: POS1:POS2-NEG1:NEG2 ('*', '?' wildcards)");
+  app.add_option("--caselist", caselists, "run only the cases named in FILE, one per line (repeatable)")
+      ->type_name("FILE");
+  app.add_option("--shard", shard, "run shard I of N (1 <= I <= N): a stable split by case name")->type_name("I/N");
   app.add_option("--device", device, "physical device: index, or a substring of its name (default: the first)");
-  app.add_option("--json", json, "write the results (device report, cases, summary) to this file");
+  app.add_option("--json", outputs.json, "write the results (device report, cases, summary) to this file");
+  app.add_option("--junit", outputs.junit, "write JUnit XML results to this file");
+  app.add_option("--html", outputs.html, "write an HTML report, DIR/index.html")->type_name("DIR");
   app.add_flag("--measure", measure, "print the largest error observed per float field, next to its tolerance");
   app.add_option("--validation", validation, "Khronos validation layer: on (required), off, auto (if present)")
       ->check(CLI::IsMember({"on", "off", "auto"}));
+  auto* isolation = app.add_option_group("isolation", "run cases in child processes (each of these implies --isolate)");
+  isolation->add_flag("--isolate", isolate, "run cases in child processes: crashes and hangs become Crash and Timeout");
+  isolation->add_option("--results", results, "append each result to FILE (JSON lines) as it ends")->type_name("FILE");
+  isolation->add_option("--resume", resume, "continue the run whose results FILE holds, appending to it")
+      ->type_name("FILE");
+  isolation->add_option("--jobs", jobs, "child processes at once (default 1)")->check(CLI::Range(1u, 256u));
+  isolation->add_option("--timeout", timeout, "seconds without progress before a case is a Timeout (default 60)")
+      ->check(CLI::PositiveNumber);
+  isolation->add_option("--batch-size", batchSize, "cases per child process (default 100)")->check(CLI::Range(1, 100000));
+  isolation->add_option("--retries", retries, "times a new failure is run again to tell a flake (default 1)")
+      ->check(CLI::Range(0, 10));
+  isolation->add_option("--fails", fails, "baseline: expected failures, 'case.name,Status' per line")->type_name("FILE");
+  isolation->add_option("--flakes", flakes, "baseline: case name patterns whose result may change")->type_name("FILE");
+  app.add_option("--skips", skips, "baseline: case name patterns not to run")->type_name("FILE");
+  app.add_option("--merge", merge, "merge these results files (of shards) into one report and verdict")
+      ->type_name("FILE...");
+  // Internal: the isolating parent starts children with these.
+  app.add_flag("--child", child)->group("");
+  app.add_option("--attempt", attempt)->group("");
+  app.add_option("cases", childCases)->group("");
   try {
     app.parse(argc, argv);
+    if (!childCases.empty() && !child) throw CLI::ExtrasError({childCases.front()});
+    if (measure && (isolate || isolation->count_all() > 0))
+      throw CLI::ValidationError("--measure", "works only in the single-process mode (no isolation flags)");
+    if (!shard.empty()) (void)ser::parseShard(shard);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << "ser-suite: " << e.what() << "\n" << app.help();
     return ser::kExitUsage;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "ser-suite: " << e.what() << "\n" << app.help();
+    return ser::kExitUsage;
   }
-
-  std::vector<const ser::Case*> selected;
-  try {
-    const ser::CaseFilter caseFilter(filter);
-    for (const ser::Case& c : ser::allCases())
-      if (caseFilter.matches(c.name)) selected.push_back(&c);
-  } catch (const std::exception& e) {
-    std::cerr << "ser-suite: error: the cases could not be generated: " << e.what() << "\n";
-    return ser::kExitBadInput;
-  }
-  if (selected.empty()) {
-    std::cerr << "ser-suite: no case matches --filter '" << filter << "' (" << ser::allCases().size()
-              << " cases exist; try --list)\n";
-    return ser::kExitNoMatch;
-  }
-  if (list) {
-    for (const ser::Case* c : selected) std::cout << c->name << "\n";
-    return ser::kExitOk;
-  }
-
+  isolate = isolate || isolation->count_all() > 0;
   const auto mode = validation == "on"    ? ser::ValidationMode::Required
                     : validation == "off" ? ser::ValidationMode::Off
                                           : ser::ValidationMode::Auto;
+  std::vector<ser::FaultRule> faults;
   try {
+    faults = ser::faultsFromEnvironment();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "ser-suite: " << e.what() << "\n";
+    return ser::kExitUsage;
+  }
+
+  try {
+    if (child) {
+      std::vector<const ser::Case*> cases;
+      for (const std::string& name : childCases) {
+        const auto& all = ser::allCases();
+        auto it = std::lower_bound(all.begin(), all.end(), name,
+                                   [](const ser::Case& c, const std::string& n) { return c.name < n; });
+        if (it == all.end() || it->name != name) {
+          std::cerr << "ser-suite: --child: no case is named '" << name << "'\n";
+          return ser::kExitBadInput;
+        }
+        cases.push_back(&*it);
+      }
+      return ser::runChild({device, mode, attempt, faults}, cases);
+    }
+
+    const ser::Baseline baseline = ser::Baseline::load(fails, flakes, skips);
+    const bool baselineGiven = !fails.empty() || !flakes.empty() || !skips.empty();
+    if (!merge.empty()) {
+      auto report = ser::mergeResults(merge);
+      return finish(*report, baseline, baselineGiven, true, outputs);
+    }
+
+    // Selection: --filter, then the caselists (their union), the skips, the shard.
+    std::vector<std::string> listed;
+    for (const auto& path : caselists) {
+      auto names = ser::loadCaselist(path, ser::allCases());
+      listed.insert(listed.end(), names.begin(), names.end());
+    }
+    std::sort(listed.begin(), listed.end());
+    const ser::CaseFilter caseFilter(filter);
+    const std::optional<ser::Shard> theShard = shard.empty() ? std::nullopt : std::optional(ser::parseShard(shard));
+    std::vector<const ser::Case*> selected;
+    for (const ser::Case& c : ser::allCases())
+      if (caseFilter.matches(c.name) && (caselists.empty() || std::binary_search(listed.begin(), listed.end(), c.name)) &&
+          !baseline.skipped(c.name) && (!theShard || ser::inShard(c.name, *theShard)))
+        selected.push_back(&c);
+    if (selected.empty()) {
+      std::cerr << "ser-suite: no case matches --filter '" << filter << "'"
+                << (caselists.empty() && skips.empty() && shard.empty() ? "" : " with --caselist, --skips and --shard")
+                << " (" << ser::allCases().size() << " cases exist; try --list)\n";
+      return ser::kExitNoMatch;
+    }
+    if (list) {
+      for (const ser::Case* c : selected) std::cout << c->name << "\n";
+      return ser::kExitOk;
+    }
+
+    if (isolate) {
+      ser::IsolatedOptions o;
+      o.supervisor.childCommand = {ser::selfExecutable(), "--child", "--device", device, "--validation", validation};
+      o.supervisor.jobs = jobs;
+      o.supervisor.batchSize = batchSize;
+      o.supervisor.timeoutSeconds = timeout;
+      o.results = results;
+      o.resume = resume;
+      o.retries = retries;
+      const char* term = std::getenv("TERM");
+      o.live = isatty(1) && !(term && std::string(term) == "dumb");
+      std::vector<std::string> names;
+      for (const ser::Case* c : selected) names.push_back(c->name);
+      ser::IsolatedOutcome outcome = ser::runIsolated(o, names, baseline);
+      if (outcome.exitCode != ser::kExitOk && !outcome.report) return outcome.exitCode;
+      const int status = finish(*outcome.report, baseline, baselineGiven, true, outputs);
+      return outcome.exitCode != ser::kExitOk ? outcome.exitCode : status;
+    }
+
     ser::Instance instance(mode);
     const ser::DeviceInfo& info = instance.select(device);
     std::cout << ser::formatDeviceReport(info);
     std::cout << "  validation layer:     " << (instance.validationEnabled() ? "on" : "off") << "\n\n";
     std::cout.flush();
-    ser::Report report(info, instance.validationEnabled());
+    ser::Report report(ser::deviceReportJson(info), instance.validationEnabled());
     {
       ser::Session session(info);  // its devices go before the instance does
-      ser::runWithGoogleTest(session, selected, report);
+      PrintingSink sink(report);
+      ser::runWithGoogleTest(session, selected, sink, faults);
     }
     if (measure) report.printErrors(std::cout);
-    report.printSummary(std::cout);
-    if (!json.empty() && !report.writeJson(json)) {
-      std::cerr << "ser-suite: error: cannot write " << json << "\n";
-      return ser::kExitBadInput;
-    }
-    return report.anyFailure() ? ser::kExitFailures : ser::kExitOk;
+    report.setValidationErrors(ser::ValidationLog::get().totalErrors());
+    return finish(report, baseline, baselineGiven, false, outputs);
   } catch (const ser::NoDeviceError& e) {
     std::cerr << "ser-suite: no Vulkan device: " << e.what() << "\n";
     return ser::kExitNoDevice;
+  } catch (const ser::InputError& e) {
+    std::cerr << "ser-suite: error: " << e.what() << "\n";
+    return ser::kExitBadInput;
+  } catch (const std::logic_error& e) {  // allCases(): two cases of one name
+    std::cerr << "ser-suite: error: the cases could not be generated: " << e.what() << "\n";
+    return ser::kExitBadInput;
   }
 }

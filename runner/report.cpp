@@ -1,30 +1,14 @@
 #include "runner/report.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
-#include <iostream>
-
-#include <nlohmann/json.hpp>
 
 #include "framework/compare/error_stats.h"
-#include "framework/vk/validation.h"
 
 namespace ser {
 
-Report::Report(const DeviceInfo& info, bool validation, std::ostream* progress)
-    : info_(info), validation_(validation), progress_(progress ? progress : &std::cout) {}
-
-void Report::add(const std::string& name, const Result& result, double seconds) {
-  records_.push_back({name, result, seconds});
-  totalSeconds_ += seconds;
-  char line[64];
-  std::snprintf(line, sizeof line, "%-20s", std::string(statusName(result.status)).c_str());
-  *progress_ << line << " " << name;
-  std::snprintf(line, sizeof line, " (%.3f s)", seconds);
-  *progress_ << line << "\n";
-  if (result.status != Status::Pass && !result.message.empty()) *progress_ << "    " << result.message << "\n";
-  progress_->flush();
-}
+void Report::add(CaseRecord record) { records_.push_back(std::move(record)); }
 
 size_t Report::count(Status s) const {
   size_t n = 0;
@@ -38,6 +22,21 @@ bool Report::anyFailure() const {
   return false;
 }
 
+void Report::sortByName() {
+  std::stable_sort(records_.begin(), records_.end(),
+                   [](const CaseRecord& a, const CaseRecord& b) { return a.name < b.name; });
+}
+
+namespace {
+
+double caseSeconds(const std::vector<CaseRecord>& records) {
+  double s = 0;
+  for (const auto& r : records) s += r.seconds;
+  return s;
+}
+
+}  // namespace
+
 void Report::printSummary(std::ostream& out) const {
   out << "\nStatus                 Cases\n";
   for (Status s : kAllStatuses) {
@@ -47,11 +46,78 @@ void Report::printSummary(std::ostream& out) const {
   }
   char line[128];
   std::snprintf(line, sizeof line, "%-22s %5zu  (%.1f s in cases; %zu validation errors)\n", "total",
-                records_.size(), totalSeconds_, ValidationLog::get().totalErrors());
+                records_.size(), caseSeconds(records_), validationErrors_);
   out << line;
   const size_t passed = count(Status::Pass) + count(Status::QualityWarning) + count(Status::CompatibilityWarning);
   const size_t failed = count(Status::Fail) + count(Status::Crash) + count(Status::Timeout);
   out << passed << " passed, " << failed << " failed, " << count(Status::NotSupported) << " skipped\n";
+}
+
+namespace {
+
+std::string statuses(const CaseRecord& r) {
+  std::string s(statusName(r.result.status));
+  if (!r.retries.empty()) {
+    s += ", retries:";
+    for (Status t : r.retries) s += " " + std::string(statusName(t));
+  }
+  return s;
+}
+
+}  // namespace
+
+bool Report::printVerdicts(std::ostream& out, const Baseline& baseline) const {
+  struct Group {
+    Verdict verdict;
+    const char* title;
+  };
+  bool matches = true;
+  for (const Group g : {Group{Verdict::NewFailure, "New failures"}, Group{Verdict::UnexpectedPass, "Unexpected passes"},
+                        Group{Verdict::Flake, "Flakes"}}) {
+    std::vector<const CaseRecord*> hits;
+    for (const auto& r : records_)
+      if (judge(baseline, r) == g.verdict) hits.push_back(&r);
+    if (hits.empty()) continue;
+    if (g.verdict != Verdict::Flake) matches = false;
+    out << "\n" << g.title << " (" << hits.size() << "):\n";
+    for (const CaseRecord* r : hits) {
+      const auto expected = baseline.expectedFailure(r->name);
+      out << "  " << r->name << ": " << statuses(*r) << " (baseline: "
+          << (expected ? std::string(statusName(*expected)) : std::string("no failure")) << ")\n";
+    }
+  }
+  out << (matches ? "\nThe results match the baseline.\n" : "\nThe results do not match the baseline.\n");
+  return matches;
+}
+
+nlohmann::json Report::document(const Baseline* baseline) const {
+  nlohmann::json cases = nlohmann::json::array();
+  nlohmann::json verdicts = {{"new_failures", nlohmann::json::array()},
+                             {"unexpected_passes", nlohmann::json::array()},
+                             {"flakes", nlohmann::json::array()}};
+  for (const auto& r : records_) {
+    nlohmann::json c = recordJson(r);
+    if (baseline) {
+      const Verdict v = judge(*baseline, r);
+      c["verdict"] = verdictName(v);
+      if (v == Verdict::NewFailure) verdicts["new_failures"].push_back(r.name);
+      if (v == Verdict::UnexpectedPass) verdicts["unexpected_passes"].push_back(r.name);
+      if (v == Verdict::Flake) verdicts["flakes"].push_back(r.name);
+    }
+    cases.push_back(c);
+  }
+  nlohmann::json summary = {{"total", records_.size()}, {"seconds", caseSeconds(records_)},
+                            {"validation", validation_}, {"validation_errors", validationErrors_}};
+  if (wallSeconds_ > 0) summary["wall_seconds"] = wallSeconds_;
+  for (Status s : kAllStatuses) summary[std::string(statusName(s))] = count(s);
+  if (baseline) summary["baseline"] = verdicts;
+  return {{"device", device_}, {"cases", cases}, {"summary", summary}};
+}
+
+bool Report::writeJson(const std::string& path, const Baseline* baseline) const {
+  std::ofstream out(path);
+  out << document(baseline).dump(2) << "\n";
+  return static_cast<bool>(out);
 }
 
 void Report::printErrors(std::ostream& out) const {
@@ -68,26 +134,6 @@ void Report::printErrors(std::ostream& out) const {
                   f.toleranceAtMax, 100 * f.maxRatio, f.samples);
     out << line;
   }
-}
-
-bool Report::writeJson(const std::string& path) const {
-  nlohmann::json cases = nlohmann::json::array();
-  for (const auto& r : records_) {
-    nlohmann::json c = {{"name", r.name},
-                        {"status", statusName(r.result.status)},
-                        {"message", r.result.message},
-                        {"seconds", r.seconds}};
-    if (r.result.errors) c["errors"] = r.result.errors->json();
-    cases.push_back(c);
-  }
-  nlohmann::json summary = {{"total", records_.size()}, {"seconds", totalSeconds_},
-                            {"validation", validation_},
-                            {"validation_errors", ValidationLog::get().totalErrors()}};
-  for (Status s : kAllStatuses) summary[std::string(statusName(s))] = count(s);
-  nlohmann::json doc = {{"device", deviceReportJson(info_)}, {"cases", cases}, {"summary", summary}};
-  std::ofstream out(path);
-  out << doc.dump(2) << "\n";
-  return static_cast<bool>(out);
 }
 
 }  // namespace ser

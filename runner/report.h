@@ -1,46 +1,54 @@
-// The results of a run: one line per case as it finishes, the summary table, and the JSON document
-// (device report, one record per case, summary).
+// The results of a run, whichever mode made them (single process, isolated children, merged shards): the
+// summary table, the baseline's verdict lists, and the JSON document (device report, one record per case,
+// summary).
 #pragma once
 
-#include <map>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
 #include <vector>
 
 #include "framework/core/status.h"
-#include "framework/vk/device_info.h"
+#include "runner/baseline.h"
+#include "runner/record.h"
 
 namespace ser {
 
-struct CaseRecord {
-  std::string name;
-  Result result;
-  double seconds = 0;
-};
-
 class Report {
  public:
-  Report(const DeviceInfo& info, bool validation, std::ostream* progress = nullptr);
+  Report(nlohmann::json device, bool validation) : device_(std::move(device)), validation_(validation) {}
 
-  void add(const std::string& name, const Result& result, double seconds);
+  void add(CaseRecord record);
+  std::vector<CaseRecord>& records() { return records_; }
   const std::vector<CaseRecord>& records() const { return records_; }
+  const nlohmann::json& device() const { return device_; }
   size_t count(Status s) const;
   bool anyFailure() const;
+  // Validation messages of the whole run (the single-process mode also counts those between cases).
+  void setValidationErrors(size_t n) { validationErrors_ = n; }
+  void setWallSeconds(double s) { wallSeconds_ = s; }
+  // Records in name order: what every report writes, so that runs compare line by line.
+  void sortByName();
 
   // The table of counts per status, then the closing line "N passed, N failed, N skipped" where passed
   // counts Pass and the two warnings, failed counts Fail, Crash and Timeout, skipped counts NotSupported.
   void printSummary(std::ostream& out) const;
-  bool writeJson(const std::string& path) const;
+  // New failures, unexpected passes and flakes against the baseline, each with its statuses. Returns
+  // whether the run matches the baseline (no new failure, no unexpected pass).
+  bool printVerdicts(std::ostream& out, const Baseline& baseline) const;
+  // With a baseline, each record gets "verdict" and the summary the lists of names per verdict.
+  nlohmann::json document(const Baseline* baseline) const;
+  bool writeJson(const std::string& path, const Baseline* baseline) const;
   // The measurement table (--measure): per float field, over every case that compared it, the largest
   // error observed, in absolute terms, ULPs and as a share of the tolerance it was held to.
   void printErrors(std::ostream& out) const;
 
  private:
-  const DeviceInfo& info_;
+  nlohmann::json device_;
   bool validation_;
-  std::ostream* progress_;
   std::vector<CaseRecord> records_;
-  double totalSeconds_ = 0;
+  size_t validationErrors_ = 0;
+  double wallSeconds_ = 0;
 };
 
 }  // namespace ser

@@ -1,0 +1,85 @@
+#include "runner/junit_report.h"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace ser {
+
+std::string xmlEscape(const std::string& text) {
+  std::string out;
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += (c < 0x20 && c != '\n' && c != '\t' && c != '\r') ? '?' : ch;
+    }
+  }
+  return out;
+}
+
+namespace {
+
+std::string seconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", s);
+  return buf;
+}
+
+}  // namespace
+
+std::string junitXml(const Report& report, const Baseline* baseline) {
+  size_t failures = 0, errors = 0, skipped = 0;
+  double total = 0;
+  std::ostringstream cases;
+  for (const auto& r : report.records()) {
+    total += r.seconds;
+    const size_t dot = r.name.rfind('.');
+    const std::string cls = dot == std::string::npos ? "ser" : r.name.substr(0, dot);
+    const std::string name = dot == std::string::npos ? r.name : r.name.substr(dot + 1);
+    cases << "    <testcase classname=\"" << xmlEscape(cls) << "\" name=\"" << xmlEscape(name) << "\" time=\""
+          << seconds(r.seconds) << "\">\n";
+    const Status s = r.result.status;
+    const std::string message = std::string(statusName(s)) + (r.result.message.empty() ? "" : ": " + r.result.message);
+    const Verdict v = baseline ? judge(*baseline, r) : (isFailure(s) ? Verdict::NewFailure : Verdict::Expected);
+    if (isFailure(s) && v != Verdict::NewFailure) {
+      ++skipped;
+      cases << "      <skipped message=\"" << xmlEscape(std::string(verdictName(v)) + ": " + message) << "\"/>\n";
+    } else if (s == Status::Fail) {
+      ++failures;
+      cases << "      <failure message=\"" << xmlEscape(message) << "\"/>\n";
+    } else if (isFailure(s)) {
+      ++errors;
+      cases << "      <error message=\"" << xmlEscape(message) << "\"/>\n";
+    } else if (v == Verdict::UnexpectedPass) {
+      ++failures;
+      cases << "      <failure message=\"" << xmlEscape("unexpected pass: " + message + " (update the fails file)")
+            << "\"/>\n";
+    } else if (s == Status::NotSupported) {
+      ++skipped;
+      cases << "      <skipped message=\"" << xmlEscape(message) << "\"/>\n";
+    }
+    if (!r.output.empty()) cases << "      <system-out>" << xmlEscape(r.output) << "</system-out>\n";
+    cases << "    </testcase>\n";
+  }
+  std::ostringstream out;
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << "<testsuites tests=\"" << report.records().size() << "\" failures=\"" << failures << "\" errors=\"" << errors
+      << "\" skipped=\"" << skipped << "\" time=\"" << seconds(total) << "\">\n"
+      << "  <testsuite name=\"ser-suite\" tests=\"" << report.records().size() << "\" failures=\"" << failures
+      << "\" errors=\"" << errors << "\" skipped=\"" << skipped << "\" time=\"" << seconds(total) << "\">\n"
+      << cases.str() << "  </testsuite>\n</testsuites>\n";
+  return out.str();
+}
+
+bool writeJunit(const std::string& path, const Report& report, const Baseline* baseline) {
+  std::ofstream out(path);
+  out << junitXml(report, baseline);
+  return static_cast<bool>(out);
+}
+
+}  // namespace ser

@@ -1,0 +1,16 @@
+// --merge: the results files of a run's shards (each --results FILE) made into one report, so that a farm
+// that spread the suite over many machines gets one JSON/JUnit/HTML report and one verdict.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "runner/report.h"
+
+namespace ser {
+
+// Throws InputError: a malformed file, or a case that two files both hold ("FILE:LINE: ...").
+std::unique_ptr<Report> mergeResults(const std::vector<std::string>& paths);
+
+}  // namespace ser

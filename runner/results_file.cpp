@@ -1,0 +1,140 @@
+#include "runner/results_file.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <xxhash.h>
+
+#include "runner/input_error.h"
+
+namespace ser {
+
+nlohmann::json selectionJson(const std::vector<std::string>& names) {
+  XXH64_state_t* state = XXH64_createState();
+  XXH64_reset(state, 0);
+  for (const auto& n : names) {
+    XXH64_update(state, n.data(), n.size());
+    XXH64_update(state, "\n", 1);
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(XXH64_digest(state)));
+  XXH64_freeState(state);
+  return {{"cases", names.size()}, {"hash", hex}};
+}
+
+ResultsFile readResultsFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throwInputError(path, 0, std::string("cannot read: ") + std::strerror(errno));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+
+  ResultsFile file;
+  std::map<std::string, size_t>& firstLine = file.lineOf;
+  std::map<std::string, size_t> index;      // case name -> position in file.records
+  size_t pos = 0, number = 0;
+  while (pos < text.size()) {
+    ++number;
+    const size_t eol = text.find('\n', pos);
+    if (eol == std::string::npos) {
+      file.warning = path + ":" + std::to_string(number) +
+                     ": ignoring an incomplete last line (the run was stopped while writing it)";
+      break;
+    }
+    const std::string line = text.substr(pos, eol - pos);
+    pos = eol + 1;
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(line);
+    } catch (const nlohmann::json::parse_error& e) {
+      throwInputError(path, number, std::string("not JSON: ") + e.what());
+    }
+    const std::string type = j.is_object() && j.contains("type") && j["type"].is_string() ? j["type"] : "";
+    if (number == 1) {
+      if (type != "run" || j.value("format", 0) != 1)
+        throwInputError(path, number, "not a ser-suite results file (the first line is not a format 1 run header)");
+      RunHeader h;
+      h.device = j.value("device", nlohmann::json::object());
+      h.deviceText = j.value("device_text", "");
+      h.validation = j.value("validation", false);
+      h.selection = j.value("selection", nlohmann::json::object());
+      file.header = h;
+    } else if (type != "case") {
+      throwInputError(path, number, "expected a case record (\"type\": \"case\")");
+    } else {
+      CaseRecord r;
+      try {
+        r = recordFromJson(j);
+      } catch (const std::exception& e) {
+        throwInputError(path, number, e.what());
+      }
+      const auto attemptIt = j.find("attempt");
+      if (attemptIt == j.end() || !attemptIt->is_number_unsigned())
+        throwInputError(path, number, "a case record needs a number 'attempt' (0, 1, ...)");
+      const size_t attempt = attemptIt->get<size_t>();
+      if (attempt == 0) {
+        if (auto [it, added] = firstLine.emplace(r.name, number); !added)
+          throwInputError(path, number, r.name + " is recorded twice (first on line " + std::to_string(it->second) + ")");
+        index[r.name] = file.records.size();
+        file.records.push_back(std::move(r));
+      } else {
+        auto it = index.find(r.name);
+        const size_t have = it == index.end() ? 0 : file.records[it->second].retries.size() + 1;
+        if (it == index.end() || attempt != have)
+          throwInputError(path, number, "attempt " + std::to_string(attempt) + " of " + r.name + " follows " +
+                                            (it == index.end() ? "no first attempt" : "attempt " + std::to_string(have - 1)));
+        file.records[it->second].retries.push_back(r.result.status);
+      }
+    }
+    file.completeBytes = pos;
+  }
+  return file;
+}
+
+ResultsWriter::~ResultsWriter() {
+  if (fd_ >= 0) close(fd_);
+}
+
+bool ResultsWriter::open(const std::string& path, std::optional<size_t> keepBytes) {
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | (keepBytes ? 0 : O_TRUNC), 0644);
+  if (fd_ < 0) return false;
+  if (keepBytes && ftruncate(fd_, static_cast<off_t>(*keepBytes)) != 0) return false;
+  return true;
+}
+
+bool ResultsWriter::writeLine(const nlohmann::json& j) {
+  // One write per line: a kill leaves whole lines, or one cut-off last line that readers ignore.
+  const std::string line = j.dump() + "\n";
+  for (size_t done = 0; done < line.size();) {
+    const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    done += static_cast<size_t>(n);
+  }
+  return true;
+}
+
+bool ResultsWriter::writeHeader(const RunHeader& h) {
+  return writeLine({{"type", "run"},
+                    {"format", 1},
+                    {"device", h.device},
+                    {"device_text", h.deviceText},
+                    {"validation", h.validation},
+                    {"selection", h.selection}});
+}
+
+bool ResultsWriter::writeAttempt(const CaseRecord& record, int attempt) {
+  CaseRecord r = record;
+  r.retries.clear();
+  nlohmann::json j = {{"type", "case"}, {"attempt", attempt}};
+  j.update(recordJson(r));
+  return writeLine(j);
+}
+
+}  // namespace ser

@@ -1,0 +1,261 @@
+#include "runner/supervisor.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <climits>
+#include <cstring>
+#include <deque>
+#include <list>
+#include <stdexcept>
+
+#include "runner/child_protocol.h"
+#include "runner/exit_codes.h"
+
+namespace ser {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// What a record keeps of a child's output: the end, where the failure is.
+constexpr size_t kOutputLimit = 64 * 1024;
+
+void appendCapped(std::string& out, const std::string& text) {
+  out += text;
+  if (out.size() > kOutputLimit) {
+    const size_t cut = out.size() - kOutputLimit;
+    out = "[... " + std::to_string(cut) + " bytes left out ...]\n" + out.substr(cut);
+  }
+}
+
+struct Child {
+  pid_t pid = -1;
+  int fd = -1;
+  std::vector<std::string> batch;
+  size_t next = 0;         // the first case of the batch without a record
+  size_t ended = 0;        // records this child sent
+  bool running = false;    // START sent, END not yet
+  bool sawDevice = false;
+  bool timedOut = false;
+  bool stoppedAfterFault = false;  // its last record was Crash/Timeout: it exits by design
+  Clock::time_point lastProgress, caseStart;
+  MessageReader reader;
+  std::string output;  // printed since the last END
+};
+
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+Child spawn(const SupervisorOptions& options, std::vector<std::string> batch, int attempt) {
+  std::vector<std::string> args = options.childCommand;
+  args.push_back("--attempt");
+  args.push_back(std::to_string(attempt));
+  args.insert(args.end(), batch.begin(), batch.end());
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  int fds[2];
+  if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    // Its own process group, so that a timeout kills whatever it started too; and it dies with the parent,
+    // so that killing the runner leaves no case running.
+    setpgid(0, 0);
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(127);
+    dup2(fds[1], 1);
+    dup2(fds[1], 2);
+    const int devnull = open("/dev/null", O_RDONLY);
+    if (devnull >= 0) dup2(devnull, 0);
+    // The child runs exactly its batch: GoogleTest's sharding and filter variables would cut it down.
+    for (const char* v : {"GTEST_TOTAL_SHARDS", "GTEST_SHARD_INDEX", "GTEST_FILTER", "GTEST_OUTPUT"}) unsetenv(v);
+    execv(argv[0], argv.data());
+    const std::string msg = std::string("ser-suite: cannot start ") + argv[0] + ": " + std::strerror(errno) + "\n";
+    (void)!write(2, msg.data(), msg.size());
+    _exit(127);
+  }
+  close(fds[1]);
+  Child c;
+  c.pid = pid;
+  c.fd = fds[0];
+  c.batch = std::move(batch);
+  c.lastProgress = c.caseStart = Clock::now();
+  return c;
+}
+
+std::string describeExit(int status) {
+  if (WIFSIGNALED(status))
+    return "the process was killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
+           strsignal(WTERMSIG(status)) + ")";
+  return "the process exited with status " + std::to_string(WEXITSTATUS(status));
+}
+
+class Run {
+ public:
+  Run(const SupervisorOptions& o, int attempt, SupervisorEvents& e) : options_(o), attempt_(attempt), events_(e) {}
+
+  std::optional<std::string> go(const std::vector<std::string>& cases) {
+    const size_t jobs = std::max(1u, options_.jobs);
+    // Batches no larger than an even share, so that every job gets work.
+    const size_t size = std::max<size_t>(1, std::min(options_.batchSize, (cases.size() + jobs - 1) / jobs));
+    for (size_t i = 0; i < cases.size(); i += size)
+      queue_.emplace_back(cases.begin() + i, cases.begin() + std::min(cases.size(), i + size));
+    while (!queue_.empty() || !children_.empty()) {
+      while (children_.size() < jobs && !queue_.empty()) {
+        children_.push_back(spawn(options_, std::move(queue_.front()), attempt_));
+        queue_.pop_front();
+      }
+      wait();
+      if (noDevice_) break;
+    }
+    for (Child& c : children_) {  // only after no-device: stop the others
+      kill(-c.pid, SIGKILL);
+      close(c.fd);
+      waitpid(c.pid, nullptr, 0);
+    }
+    return noDevice_;
+  }
+
+ private:
+  void wait() {
+    std::vector<pollfd> fds;
+    int timeoutMs = 500;
+    for (const Child& c : children_) {
+      fds.push_back({c.fd, POLLIN, 0});
+      const double left = options_.timeoutSeconds - secondsSince(c.lastProgress);
+      if (!c.timedOut) timeoutMs = std::min(timeoutMs, std::max(0, static_cast<int>(left * 1000) + 1));
+    }
+    if (poll(fds.data(), fds.size(), timeoutMs) < 0 && errno != EINTR)
+      throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
+    size_t i = 0;
+    for (auto it = children_.begin(); it != children_.end(); ++i) {
+      Child& c = *it;
+      bool eof = false;
+      if (fds[i].revents & (POLLIN | POLLHUP | POLLERR)) {
+        char buf[65536];
+        const ssize_t n = read(c.fd, buf, sizeof buf);
+        if (n > 0) c.reader.feed(std::string_view(buf, static_cast<size_t>(n)));
+        else if (n == 0 || errno != EINTR) eof = true;
+        if (eof) c.reader.finish();
+        handleEvents(c);
+      }
+      if (!eof && !c.timedOut && secondsSince(c.lastProgress) > options_.timeoutSeconds) {
+        c.timedOut = true;  // its pipe closes once it is dead, and the loop ends it then
+        kill(-c.pid, SIGKILL);
+        kill(c.pid, SIGKILL);
+      }
+      if (eof) {
+        end(c);
+        it = children_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    events_.tick();
+  }
+
+  void handleEvents(Child& c) {
+    for (auto& e : c.reader.take()) {
+      if (!e.message) {
+        appendCapped(c.output, e.payload);
+        continue;
+      }
+      c.lastProgress = Clock::now();
+      if (e.type == "DEVICE") {
+        c.sawDevice = true;
+        try {
+          events_.device(nlohmann::json::parse(e.payload));
+        } catch (const nlohmann::json::exception& ex) {
+          appendCapped(c.output, std::string("ser-suite: malformed DEVICE message: ") + ex.what() + "\n");
+        }
+      } else if (e.type == "START") {
+        c.running = true;
+        c.caseStart = c.lastProgress;
+      } else if (e.type == "END" && c.next < c.batch.size()) {
+        CaseRecord r;
+        try {
+          r = recordFromJson(nlohmann::json::parse(e.payload));
+        } catch (const std::exception& ex) {
+          r.name = c.batch[c.next];
+          r.result = Result::fail(std::string("the child sent a malformed record: ") + ex.what());
+        }
+        if (isFailure(r.result.status)) r.output = c.output;
+        c.output.clear();
+        c.running = false;
+        c.stoppedAfterFault = r.result.status == Status::Crash || r.result.status == Status::Timeout;
+        ++c.next;
+        ++c.ended;
+        events_.finished(std::move(r));
+      }
+    }
+  }
+
+  // The child's output is closed: it is gone, or going. Records what it left unfinished.
+  void end(Child& c) {
+    close(c.fd);
+    int status = 0;
+    while (waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (!c.sawDevice && WIFEXITED(status) && WEXITSTATUS(status) == kExitNoDevice) {
+      noDevice_ = c.output;
+      return;
+    }
+    if (c.next >= c.batch.size()) return;
+    // Blame the case that was running; and when the child ended without finishing any case (it died
+    // while starting, say), blame the next one too, so that a run always moves on.
+    if (c.running || c.timedOut || (c.ended == 0 && !c.stoppedAfterFault)) {
+      CaseRecord r;
+      r.name = c.batch[c.next];
+      r.seconds = secondsSince(c.caseStart);
+      const std::string when = c.running ? "" : " before the case started";
+      r.result = c.timedOut ? Result{Status::Timeout, "no progress within " + formatSeconds(options_.timeoutSeconds) +
+                                                          when + ": the process was killed"}
+                            : Result{Status::Crash, describeExit(status) + when};
+      r.output = c.output;
+      ++c.next;
+      events_.finished(std::move(r));
+    }
+    if (c.next < c.batch.size()) queue_.emplace_front(c.batch.begin() + c.next, c.batch.end());
+  }
+
+  static std::string formatSeconds(double s) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g s", s);
+    return buf;
+  }
+
+  const SupervisorOptions& options_;
+  int attempt_;
+  SupervisorEvents& events_;
+  std::deque<std::vector<std::string>> queue_;
+  std::list<Child> children_;
+  std::optional<std::string> noDevice_;
+};
+
+}  // namespace
+
+std::optional<std::string> supervise(const SupervisorOptions& options, const std::vector<std::string>& cases,
+                                     int attempt, SupervisorEvents& events) {
+  if (cases.empty()) return std::nullopt;
+  return Run(options, attempt, events).go(cases);
+}
+
+std::string selfExecutable() {
+  if (const char* self = std::getenv("SER_SELF_EXEC"); self && *self) return self;
+  char buf[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) throw std::runtime_error("cannot find the ser-suite executable (/proc/self/exe); set SER_SELF_EXEC");
+  return std::string(buf, static_cast<size_t>(n));
+}
+
+}  // namespace ser
