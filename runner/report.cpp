@@ -124,14 +124,17 @@ void Report::printErrors(std::ostream& out) const {
   ErrorStats all;
   for (const auto& r : records_)
     if (r.result.errors) all.merge(*r.result.errors);
-  out << "\nLargest error per field against the reference (all cases)\n";
-  char line[160];
-  std::snprintf(line, sizeof line, "%-18s %12s %10s %12s %14s %9s\n", "field", "max abs", "max ulps", "tolerance",
-                "of tolerance", "samples");
+  // ULPs and relative error are against the field's magnitude scale (error_stats.h); "tolerance" is the
+  // bound of the sample that came closest to its bound, "err there" that sample's error, "of tol" the ratio.
+  out << "\nLargest error per field against the reference (all cases; ulp and rel against the field's scale)\n";
+  char line[200];
+  std::snprintf(line, sizeof line, "%-18s %11s %10s %10s %11s %11s %9s %9s\n", "field", "max abs", "max ulps",
+                "max rel", "tolerance", "err there", "of tol", "samples");
   out << line;
   for (const auto& [name, f] : all.fields()) {
-    std::snprintf(line, sizeof line, "%-18s %12.3g %10.1f %12.3g %13.1f%% %9zu\n", name.c_str(), f.maxAbs, f.maxUlps,
-                  f.toleranceAtMax, 100 * f.maxRatio, f.samples);
+    std::snprintf(line, sizeof line, "%-18s %11.3g %10.2f %10.3g %11.3g %11.3g %8.2f%% %9zu\n", name.c_str(),
+                  f.maxAbs, f.maxUlps, f.maxRelative, f.toleranceAtMax, f.absAtMaxRatio, 100 * f.maxRatio,
+                  f.samples);
     out << line;
   }
 }

@@ -11,8 +11,10 @@ void validateRay(const Ray& ray) {
   const auto finite3 = [](glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
   if (!finite3(ray.origin) || !finite3(ray.direction))
     throw std::invalid_argument("ray origin and direction must be finite");
-  if (!(ray.tMin >= 0) || !(ray.tMax >= 0) || std::isinf(ray.tMin) || std::isnan(ray.tMax))
-    throw std::invalid_argument("ray tMin and tMax must be non-negative and not NaN (tMin finite)");
+  // VUID-RuntimeSpirv-OpTraceRayKHR-06356 (non-negative), -06358 (not NaN), -06357 (tMin <= tMax): +inf
+  // is valid for both, and a ray with tMin = +inf can hit nothing.
+  if (!(ray.tMin >= 0) || !(ray.tMax >= 0))
+    throw std::invalid_argument("ray tMin and tMax must be non-negative and not NaN");
   if (ray.tMin > ray.tMax) throw std::invalid_argument("ray tMin must not exceed tMax");
   if (ray.direction == glm::vec3(0)) throw std::invalid_argument("ray direction must not be zero");
   const uint32_t f = ray.flags;

@@ -46,6 +46,11 @@ struct HitRecord {
 struct RayOutcome {
   std::vector<HitRecord> acceptable;
   std::string ambiguity;  // why there is more than one outcome; empty when there is exactly one
+  // Outcomes the specification allows only because watertightness is a "should" (raytraversal.adoc,
+  // Watertightness: implementations "should not double-hit or miss when a ray intersects a shared edge"):
+  // a ray through a shared edge of two equally facing triangles missing both. Not in `acceptable`; a
+  // driver returning one of them is conformant but earns a QualityWarning.
+  std::vector<HitRecord> watertightnessViolations;
 
   bool ambiguous() const { return acceptable.size() > 1; }
 };

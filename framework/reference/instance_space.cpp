@@ -22,6 +22,11 @@ ObjectRay objectRayFor(const Transform& transform, const Ray& ray) {
   r.originError = (floatGamma(4) + r.inverseError) * normW * (normInf(o) + normInf(r.objectToWorld.translation));
   // d_obj = W d: a 3-term dot product per component.
   r.directionError = (floatGamma(3) + r.inverseError) * normW * normInf(d);
+  // Underflow (section 2.4): with flush-to-zero each operation may also lose an absolute amount below the
+  // smallest normal float: 6 operations per origin component (a subtraction, 3 products, 2 additions), 5
+  // per direction component; the extra 2 and 1 cover their growth through the later roundings.
+  r.originError += 8 * kFloatMinNormal;
+  r.directionError += 6 * kFloatMinNormal;
   return r;
 }
 

@@ -1,12 +1,19 @@
 #include "framework/reference/outcome.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace ser {
 namespace {
 
-bool mayPrecede(const Candidate& c, const Candidate& d) { return c.record.t - c.tError <= d.record.t + d.tError; }
+// An infinite t error (a grazing triangle, ERROR_ANALYSIS.md s. 3.1: any t is acceptable, and a triangle
+// exactly in the ray's plane has t = inf) may precede and follow anything; written out because
+// inf - inf is NaN, which would make such a candidate precede nothing, not even itself.
+bool mayPrecede(const Candidate& c, const Candidate& d) {
+  if (std::isinf(c.tError) || std::isinf(d.tError)) return true;
+  return c.record.t - c.tError <= d.record.t + d.tError;
+}
 
 // Indices into `present` of every possible result.
 std::vector<size_t> possibleResults(const std::vector<const Candidate*>& present, uint32_t rayFlags) {
@@ -82,9 +89,9 @@ RayOutcome resolveOutcome(const std::vector<Site>& sites, const std::vector<Shar
       rest /= count;
     }
     const auto absent = [&](size_t i) { return choice[i] >= sites[i].alternatives.size(); };
-    if (std::any_of(sharedEdges.begin(), sharedEdges.end(),
-                    [&](const SharedEdge& e) { return absent(e.first) && absent(e.second); }))
-      continue;
+    const bool leaks = std::any_of(sharedEdges.begin(), sharedEdges.end(),
+                                   [&](const SharedEdge& e) { return absent(e.first) && absent(e.second); });
+    std::vector<HitRecord>& into = leaks ? outcome.watertightnessViolations : outcome.acceptable;
     present.clear();
     for (size_t i = 0; i < sites.size(); ++i) {
       if (absent(i)) continue;
@@ -92,7 +99,7 @@ RayOutcome resolveOutcome(const std::vector<Site>& sites, const std::vector<Shar
       if (c.verdict != Verdict::Dropped) present.push_back(&c);
     }
     if (present.empty()) {
-      addUnique(outcome.acceptable, miss);
+      addUnique(into, miss);
       continue;
     }
     const std::vector<size_t> results = possibleResults(present, rayFlags);
@@ -101,8 +108,13 @@ RayOutcome resolveOutcome(const std::vector<Site>& sites, const std::vector<Shar
                                           [](const Candidate* c) { return c->verdict == Verdict::Terminates; });
       (terminates ? terminateDoubt : tieDoubt) = true;
     }
-    for (size_t i : results) addUnique(outcome.acceptable, present[i]->record);
+    for (size_t i : results) addUnique(into, present[i]->record);
   }
+  // What some other combination allows is no violation.
+  std::erase_if(outcome.watertightnessViolations, [&](const HitRecord& v) {
+    return std::any_of(outcome.acceptable.begin(), outcome.acceptable.end(),
+                       [&](const HitRecord& a) { return sameOutcome(a, v); });
+  });
 
   if (outcome.acceptable.size() > 1) {
     std::string why;

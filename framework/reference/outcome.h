@@ -27,9 +27,12 @@ struct Site {
   std::string doubt;   // why it is uncertain; empty when certain
 };
 
-// Watertightness (raytraversal.adoc, "Watertightness"): two triangles of one instance sharing an edge, with
-// the ray within the bound of that edge only: float error may move the ray to either side, never make both
-// miss (a watertight implementation evaluates the shared edge function identically for both).
+// Watertightness (raytraversal.adoc, "Watertightness"): two triangles of one instance sharing an edge, facing
+// the same way as seen by the ray, with the ray within the bound of that edge only: float error may move
+// the ray to either side, and a watertight implementation (evaluating the shared edge function identically
+// for both) never makes both miss. The spec only says "should", so combinations with both absent go to
+// RayOutcome::watertightnessViolations, not to acceptable. (Triangles facing opposite ways meet at a
+// silhouette edge: there the same consistent evaluation gives both or neither, so no pair is formed.)
 struct SharedEdge {
   size_t first, second;  // site indices
 };
@@ -48,6 +51,7 @@ struct SharedEdge {
 //    traversal; T itself is then dropped by closest-hit determination (t_T > tmax) and A is the result.
 //  - otherwise: every candidate that may precede all the others (the closest hit).
 //  - nothing present: the miss.
+// Combinations in which both sites of a SharedEdge are absent produce RayOutcome::watertightnessViolations.
 // The primary outcome (acceptable[0]) is the exact-arithmetic closest hit of the exact choices.
 // Throws std::runtime_error beyond 65536 combinations (a ray that close to that many boundaries is a
 // scene bug, not a test).

@@ -95,6 +95,7 @@ bool singleDoubtfulEdge(const TriangleTest& test, const std::array<glm::dvec3, 3
 struct EdgeDoubt {
   size_t site;
   uint32_t instance;
+  bool detNegative;  // the facing as the ray sees it (certain: the triangle is not grazing)
   glm::dvec3 from, to;
 };
 
@@ -126,7 +127,8 @@ void addTriangleSites(const Context& ctx, const Triangles& tris, std::vector<Sit
     if (site.mayBeAbsent || site.alternatives.size() > 1) {
       std::ostringstream why;
       why << where(ctx.instanceIndex, ctx.geometryIndex, p) << ": ";
-      if (test.grazing) why << "ray nearly in the triangle's plane";
+      if (test.outsideModel) why << "float32 intermediates would underflow or overflow (outside the error model)";
+      else if (test.grazing) why << "ray nearly in the triangle's plane";
       else if (cover == Coverage::Maybe) why << "ray within the error bound of an edge or vertex";
       if (range == InRange::Maybe && !test.grazing)
         why << (cover == Coverage::Maybe ? ", and " : "") << "t = " << test.t << " within " << test.tError
@@ -135,7 +137,7 @@ void addTriangleSites(const Context& ctx, const Triangles& tris, std::vector<Sit
     }
     glm::dvec3 from, to;
     if (cover == Coverage::Maybe && range == InRange::Yes && singleDoubtfulEdge(test, v, from, to))
-      edges.push_back({sites.size(), ctx.instanceIndex, from, to});
+      edges.push_back({sites.size(), ctx.instanceIndex, test.det < 0, from, to});
     sites.push_back(std::move(site));
   }
 }
@@ -214,7 +216,8 @@ RayOutcome traceReference(const Scene& scene, const Ray& ray) {
   std::vector<SharedEdge> shared;
   for (size_t a = 0; a < edges.size(); ++a)
     for (size_t b = a + 1; b < edges.size(); ++b)
-      if (edges[a].instance == edges[b].instance && edges[a].from == edges[b].to && edges[a].to == edges[b].from)
+      if (edges[a].instance == edges[b].instance && edges[a].detNegative == edges[b].detNegative &&
+          edges[a].from == edges[b].to && edges[a].to == edges[b].from)
         shared.push_back({edges[a].site, edges[b].site});
 
   HitRecord miss;

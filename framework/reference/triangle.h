@@ -38,6 +38,7 @@ struct TriangleTest {
   std::array<Sign, 3> edgeSign{};      // sign of U, V, W beyond edgeError
   double det = 0;                      // d . n
   bool grazing = false;                // det's error reaches |det| / 2: t, barycentrics, facing unknowable
+  bool outsideModel = false;           // an intermediate would underflow or overflow in float32 (also grazing)
   double t = 0, tError = 0;
   double u = 0, v = 0, baryError = 0;  // barycentric error bound, same for u and v
 };

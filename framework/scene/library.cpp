@@ -1,5 +1,7 @@
 #include "framework/scene/library.h"
 
+#include "framework/scene/extreme_scenes.h"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -313,7 +315,7 @@ Scene oblique() {
 }
 
 std::vector<Scene> buildLibrary() {
-  return {singleTriangle(),
+  std::vector<Scene> scenes = {singleTriangle(),
           quadSharedEdge(),
           multiGeometry(),
           multiInstance(),
@@ -328,6 +330,8 @@ std::vector<Scene> buildLibrary() {
           sbtIndexing(),
           tRange(),
           oblique()};
+  for (Scene& s : extremeScenes()) scenes.push_back(std::move(s));  // extreme_scenes.h
+  return scenes;
 }
 
 }  // namespace
