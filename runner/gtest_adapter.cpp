@@ -30,7 +30,7 @@ class CaseTest : public testing::Test {
       case Status::Pass: break;
       case Status::NotSupported: GTEST_SKIP() << "NotSupported: " << r.message; break;
       case Status::QualityWarning:
-      case Status::CompatibilityWarning: RecordProperty("status", std::string(statusName(r.status))); break;
+      case Status::CompatibilityWarning: RecordProperty("ser_status", /* "status" is reserved by GoogleTest */ std::string(statusName(r.status))); break;
       default: ADD_FAILURE() << statusName(r.status) << ": " << r.message;
     }
   }
