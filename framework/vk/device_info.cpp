@@ -61,6 +61,8 @@ DeviceInfo queryDeviceInfo(VkPhysicalDevice device, uint32_t index) {
   info.vendorId = props.properties.vendorID;
   info.deviceId = props.properties.deviceID;
   info.subgroupSize = subgroup.subgroupSize;
+  info.subgroupStages = subgroup.supportedStages;
+  info.subgroupOperations = subgroup.supportedOperations;
 
   VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
   VkPhysicalDeviceVulkan12Features v12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};

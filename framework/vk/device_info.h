@@ -44,6 +44,8 @@ struct DeviceInfo {
   uint32_t vendorId = 0;
   uint32_t deviceId = 0;
   uint32_t subgroupSize = 0;
+  VkShaderStageFlags subgroupStages = 0;            // where subgroup operations are supported
+  VkSubgroupFeatureFlags subgroupOperations = 0;
   std::map<std::string, uint32_t> extensions;  // name -> spec version
   FeatureSet supported;                        // extension exposed and its feature bits true
   std::optional<RayTracingLimits> rayTracing;

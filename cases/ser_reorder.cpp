@@ -1,0 +1,142 @@
+// ser.<dialect>.reorder.*: reorderThread without a hit object. Reordering may move an invocation to another
+// subgroup and lane; all its private state must come through bit-exactly, side effects must happen once, and
+// subgroup operations after the reorder must describe the subgroup it is in then. Under a reordering hint of
+// NONE every call is a no-op and all of this must still hold.
+//
+// Cases (per dialect): hint.bits_<0..32>.<hint kind> (165), live_state.<type>.<shape> (48),
+// side_effects.<effect>.<shape> (8), subgroup.<check>.<shape> (8), control_flow.reorder_count.<shape> (4).
+// Every case of one (shape, hint, bits) shares one dispatch.
+#include <functional>
+
+#include "framework/compare/expectations.h"
+#include "framework/core/case.h"
+#include "framework/core/session.h"
+#include "framework/ser/reorder.h"
+
+namespace ser {
+namespace {
+
+constexpr Dialect kDialects[] = {Dialect::Ext, Dialect::Nv};
+constexpr ReorderShape kShapes[] = {ReorderShape::Hint, ReorderShape::Loop, ReorderShape::Divergent,
+                                    ReorderShape::Repeated};
+constexpr HintKind kHints[] = {HintKind::Zero, HintKind::AllOnes, HintKind::AboveBits, HintKind::Uniform,
+                               HintKind::PerLane};
+
+// Shapes other than Hint fix their own hints; they run with these.
+constexpr HintKind kShapeHint = HintKind::PerLane;
+constexpr uint32_t kShapeBits = 8;
+
+struct StateType {
+  const char* name;
+  uint32_t first, count;  // words of ser_reorder.rgen's state
+  bool wide;
+};
+constexpr StateType kTypes[] = {
+    {"bool", 0, 1, false},          {"int", 1, 1, false},   {"uint", 2, 1, false},
+    {"float", 3, 1, false},         {"vec4", 4, 4, false},  {"ivec3", 8, 3, false},
+    {"mat4", 11, 16, false},        {"array_dynamic_index", 27, 2, false},
+    {"struct", 29, 4, false},       {"launch_id_and_size", 33, 2, false},
+    {"int64", 35, 2, true},         {"float64", 37, 2, true},
+};
+
+using Check = std::function<void(const ReorderResult&, Expectations&)>;
+
+uint32_t word(const ReorderResult& r, uint32_t i, uint32_t k) { return r.words[i * kReorderWords + k]; }
+
+// State words [first, first + count): before the reorder as the CPU mirror says, after it bit-identical.
+void checkState(const ReorderResult& r, Expectations& e, uint32_t first, uint32_t count) {
+  for (uint32_t i = 0; i < kReorderLaunch; ++i)
+    for (uint32_t k = first; k < first + count; ++k) {
+      const uint32_t want = expectedStateWord(i, k, kReorderLaunch);
+      e.equalHex(i, "state word " + std::to_string(k) + " before the reorder", want, word(r, i, k));
+      e.equalHex(i, "state word " + std::to_string(k) + " after the reorder", want, word(r, i, kAfter + k));
+    }
+}
+
+void checkSideEffects(const ReorderResult& r, Expectations& e, bool counter) {
+  if (counter) {
+    // Each invocation adds 1 before and 1 after: a duplicated or lost invocation shows here.
+    e.equal(0, "atomic counter", 2 * kReorderLaunch, r.counter);
+    return;
+  }
+  for (uint32_t i = 0; i < kReorderLaunch; ++i) e.equal(i, "per-invocation slot", 2, word(r, i, kSlotWord));
+}
+
+void checkSubgroup(const ReorderResult& r, Expectations& e, bool bounds) {
+  for (uint32_t i = 0; i < kReorderLaunch; ++i) {
+    const uint32_t add = word(r, i, kSubgroupAddWord), ballot = word(r, i, kBallotWord);
+    if (bounds) {
+      e.check();
+      if (add < 1 || add > word(r, i, kSubgroupSizeWord))
+        e.mismatch(i, "subgroupAdd(1)", std::to_string(add) + " active lanes, outside [1, gl_SubgroupSize = " +
+                                            std::to_string(word(r, i, kSubgroupSizeWord)) + "]");
+    } else {
+      e.equal(i, "subgroupBallotBitCount(subgroupBallot(true)) vs subgroupAdd(1)", add, ballot);
+    }
+  }
+}
+
+void checkAll(const ReorderResult& r, Expectations& e, ReorderShape shape, bool wide) {
+  checkState(r, e, 0, wide ? kStateWords : 35);
+  checkSideEffects(r, e, true);
+  checkSideEffects(r, e, false);
+  checkSubgroup(r, e, false);
+  checkSubgroup(r, e, true);
+  for (uint32_t i = 0; i < kReorderLaunch; ++i) e.equal(i, "reorders performed", expectedReorders(shape, i), word(r, i, kReordersWord));
+}
+
+// Subgroup operations in ray generation shaders need the device's subgroup support there.
+std::optional<std::string> subgroupSupport(const DeviceInfo& info) {
+  if (!(info.subgroupStages & VK_SHADER_STAGE_RAYGEN_BIT_KHR)) return "subgroup operations are not supported in ray generation shaders on " + info.name;
+  const VkSubgroupFeatureFlags needed = VK_SUBGROUP_FEATURE_BALLOT_BIT | VK_SUBGROUP_FEATURE_ARITHMETIC_BIT;
+  if ((info.subgroupOperations & needed) != needed) return "subgroup ballot and arithmetic operations are not supported on " + info.name;
+  return std::nullopt;
+}
+
+Case makeCase(std::string name, ReorderKey key, HintKind hint, uint32_t bits, Check check) {
+  FeatureSet f{Feature::RayTracingPipeline, dialectFeature(key.dialect)};
+  if (key.wide) f.add(Feature::ShaderInt64).add(Feature::ShaderFloat64);
+  return {std::move(name), f, subgroupSupport, [key, hint, bits, check](Session& s) {
+            const ReorderResult& r = runReorder(s, key, hint, bits);
+            Expectations e("invocation");
+            check(r, e);
+            return e.result();
+          }};
+}
+
+std::vector<Case> reorderFamily() {
+  std::vector<Case> cases;
+  for (Dialect d : kDialects) {
+    const std::string prefix = std::string("ser.") + dialectName(d) + ".reorder.";
+    // Every bit count 0..32 with every kind of hint: the hint's low `bits` bits count, the rest is ignored.
+    for (uint32_t bits = 0; bits <= 32; ++bits)
+      for (HintKind h : kHints)
+        cases.push_back(makeCase(prefix + "hint.bits_" + std::to_string(bits) + "." + hintName(h),
+                                 {d, ReorderShape::Hint, false}, h, bits,
+                                 [](const ReorderResult& r, Expectations& e) { checkAll(r, e, ReorderShape::Hint, false); }));
+    for (ReorderShape shape : kShapes) {
+      const std::string s = shapeName(shape);
+      for (const StateType& t : kTypes)
+        cases.push_back(makeCase(prefix + "live_state." + t.name + "." + s, {d, shape, t.wide}, kShapeHint, kShapeBits,
+                                 [t](const ReorderResult& r, Expectations& e) { checkState(r, e, t.first, t.count); }));
+      cases.push_back(makeCase(prefix + "side_effects.atomic_counter." + s, {d, shape, false}, kShapeHint, kShapeBits,
+                               [](const ReorderResult& r, Expectations& e) { checkSideEffects(r, e, true); }));
+      cases.push_back(makeCase(prefix + "side_effects.per_invocation_slot." + s, {d, shape, false}, kShapeHint,
+                               kShapeBits, [](const ReorderResult& r, Expectations& e) { checkSideEffects(r, e, false); }));
+      cases.push_back(makeCase(prefix + "subgroup.ballot_count_equals_add." + s, {d, shape, false}, kShapeHint,
+                               kShapeBits, [](const ReorderResult& r, Expectations& e) { checkSubgroup(r, e, false); }));
+      cases.push_back(makeCase(prefix + "subgroup.active_lanes_within_size." + s, {d, shape, false}, kShapeHint,
+                               kShapeBits, [](const ReorderResult& r, Expectations& e) { checkSubgroup(r, e, true); }));
+      cases.push_back(makeCase(prefix + "control_flow.reorder_count." + s, {d, shape, false}, kShapeHint, kShapeBits,
+                               [shape](const ReorderResult& r, Expectations& e) {
+                                 for (uint32_t i = 0; i < kReorderLaunch; ++i)
+                                   e.equal(i, "reorders performed", expectedReorders(shape, i), r.words[i * kReorderWords + kReordersWord]);
+                               }));
+    }
+  }
+  return cases;
+}
+
+}  // namespace
+SER_FAMILY(reorderFamily);
+}  // namespace ser

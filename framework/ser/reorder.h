@@ -1,0 +1,55 @@
+// Reorder without a hit object (shaders/ser_reorder.rgen): one dispatch of kReorderLaunch invocations, each
+// writing its state before and after the reorder, side-effect counts and subgroup views; plus the CPU
+// mirror of the state, so every word is checked bit-exactly.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "framework/ser/probe.h"
+
+namespace ser {
+
+// Where and how reorderThread is called.
+enum class ReorderShape {
+  Hint,       // reorderThread(hint, bits) once, hint and bits from the case
+  Loop,       // inside a loop of (i % 3) + 1 iterations
+  Divergent,  // only in even invocations
+  Repeated,   // three times in a row with different hints and bit counts
+};
+// The hint given: zero, all ones, only bits above the count (ignored), uniform, per lane.
+enum class HintKind : uint32_t { Zero, AllOnes, AboveBits, Uniform, PerLane };
+
+const char* shapeName(ReorderShape s);  // "hint", "loop", "divergent_branch", "repeated"
+const char* hintName(HintKind h);       // "zero", "all_ones", "above_bits", "uniform", "per_lane"
+
+inline constexpr uint32_t kReorderLaunch = 256;  // invocations: several subgroups on every device
+inline constexpr uint32_t kReorderWords = 96;    // per invocation (ser_reorder.rgen)
+inline constexpr uint32_t kStateWords = 39;      // state words written on each side (35 without int64/fp64)
+inline constexpr uint32_t kAfter = 48, kReordersWord = 90, kSubgroupSizeWord = 91, kSubgroupAddWord = 92,
+                          kBallotWord = 93, kSlotWord = 94;
+
+struct ReorderKey {
+  Dialect dialect;
+  ReorderShape shape;
+  bool wide;  // also int64 and float64 state (needs shaderInt64 and shaderFloat64)
+  std::string name() const;
+};
+
+struct ReorderResult {
+  std::vector<uint32_t> words;  // kReorderWords per invocation
+  uint32_t counter = 0;
+};
+
+// The pipeline's shader (for compile-only tests).
+ProbeShader reorderShader(const ReorderKey& key);
+// One dispatch per (key, hint kind, bits), cached in the session.
+const ReorderResult& runReorder(Session& session, const ReorderKey& key, HintKind hint, uint32_t bits);
+
+// The CPU mirror of ser_reorder.rgen's state: word k (< kStateWords) of invocation i.
+uint32_t expectedStateWord(uint32_t i, uint32_t k, uint32_t launchSize);
+// The number of reorders invocation i performs in `shape`.
+uint32_t expectedReorders(ReorderShape shape, uint32_t i);
+
+}  // namespace ser
