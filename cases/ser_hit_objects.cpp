@@ -11,7 +11,7 @@
 
 #include "framework/core/case.h"
 #include "framework/core/session.h"
-#include "framework/reference/trace.h"
+#include "framework/expected/expected_file.h"
 #include "framework/scene/library.h"
 #include "framework/ser/getters.h"
 #include "framework/ser/probe.h"
@@ -24,10 +24,11 @@ constexpr Construct kConstructs[] = {Construct::Trace, Construct::RecordMiss, Co
                                      Construct::RecordHit, Construct::RecordHitWithIndex};
 constexpr Stage kStages[] = {Stage::Raygen, Stage::ClosestHit, Stage::Miss};
 
-// Reference outcomes and record-hit inputs of a scene, computed once at generation.
+// Reference outcomes (the committed expected/<scene>.jsonl) and record-hit inputs of a scene, read once at
+// generation. A missing or stale file throws InputError, which ser-suite reports (exit 5).
 struct SceneData {
   const Scene* scene;
-  std::vector<RayOutcome> outcomes;
+  const std::vector<ExpectedRay>* rays;  // expectedFor(*scene).rays
   std::map<Construct, std::vector<HitInput>> inputs;
 };
 
@@ -37,8 +38,8 @@ const std::vector<std::unique_ptr<SceneData>>& sceneData() {
     for (const Scene& s : sceneLibrary()) {
       auto d = std::make_unique<SceneData>();
       d->scene = &s;
-      for (const Ray& r : s.rays) d->outcomes.push_back(traceReference(s, r));
-      for (Construct c : kConstructs) d->inputs[c] = recordHitInputs(s, d->outcomes, c);
+      d->rays = &expectedFor(s).rays;
+      for (Construct c : kConstructs) d->inputs[c] = recordHitInputs(s, *d->rays, c);
       all.push_back(std::move(d));
     }
     return all;
@@ -55,7 +56,7 @@ Result runGetter(Session& session, const ProbeKey& key, const SceneData& d, cons
   size_t rays = 0;
   for (size_t i = 0; i < scene.rays.size(); ++i) {
     const HitObjectRecord& got = result.probes[i];
-    const RayExpectation x = expectationFor(key, scene, i, d.outcomes[i], inputs[i], got);
+    const RayExpectation x = expectationFor(key, scene, i, (*d.rays)[i], inputs[i], got);
     const bool ran = got.probed == 1;
     if (ran != x.probed && !(x.mayProbe && !x.probed)) {
       expect.mismatch(i, "probe", ran ? "the probe ran in a shader the ray must not reach"
@@ -82,7 +83,7 @@ std::vector<Case> hitObjectFamily() {
         for (const auto& d : sceneData()) {
           unsigned kinds = 0;  // object kinds some ray of the scene certainly produces here
           for (size_t i = 0; i < d->scene->rays.size(); ++i)
-            kinds |= kindBit(certainKind(key, d->scene->rays[i], d->outcomes[i], d->inputs.at(construct)[i]));
+            kinds |= kindBit(certainKind(key, d->scene->rays[i], (*d->rays)[i].outcome, d->inputs.at(construct)[i]));
           for (const Getter& g : hitObjectGetters()) {
             if ((g.extOnly && dialect != Dialect::Ext) || !(g.kinds & kinds)) continue;
             const std::string name = std::string("ser.") + dialectName(dialect) + "." + constructName(construct) +

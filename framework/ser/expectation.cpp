@@ -44,11 +44,11 @@ HitRecord identityOf(const HitObjectRecord& g) {
 
 }  // namespace
 
-std::vector<HitInput> recordHitInputs(const Scene& scene, const std::vector<RayOutcome>& outcomes, Construct construct) {
+std::vector<HitInput> recordHitInputs(const Scene& scene, const std::vector<ExpectedRay>& rays, Construct construct) {
   std::vector<HitInput> inputs(std::max<size_t>(scene.rays.size(), 1));
   if (construct != Construct::RecordHit && construct != Construct::RecordHitWithIndex) return inputs;
   for (size_t i = 0; i < scene.rays.size(); ++i) {
-    const RayOutcome& o = outcomes.at(i);
+    const RayOutcome& o = rays.at(i).outcome;
     if (o.ambiguous() || !o.acceptable[0].hit) continue;
     const HitRecord& h = o.acceptable[0];
     HitInput& in = inputs[i];
@@ -70,9 +70,10 @@ std::vector<HitInput> recordHitInputs(const Scene& scene, const std::vector<RayO
   return inputs;
 }
 
-RayExpectation expectationFor(const ProbeKey& key, const Scene& scene, size_t i, const RayOutcome& outcome,
+RayExpectation expectationFor(const ProbeKey& key, const Scene& scene, size_t i, const ExpectedRay& expected,
                               const HitInput& input, const HitObjectRecord& got) {
   const Ray& ray = scene.rays[i];
+  const RayOutcome& outcome = expected.outcome;
   RayExpectation e;
   probeCondition(key.stage, ray, outcome, e.probed, e.mayProbe);
   switch (key.construct) {
@@ -87,7 +88,7 @@ RayExpectation expectationFor(const ProbeKey& key, const Scene& scene, size_t i,
       if (!input.valid) { e.kind = ObjectKind::Empty; return e; }
       e.kind = ObjectKind::Hit;
       e.expected = outcome.acceptable[0];
-      e.tol = tolerancesFor(scene, ray, e.expected);
+      e.tol = expected.tolerances.at(0);
       e.expected.sbtRecordIndex = input.sbtRecordIndex;
       // The hit object's t is the tMax given to record-hit: exactly the float passed.
       e.exactTMax = true;
@@ -99,13 +100,13 @@ RayExpectation expectationFor(const ProbeKey& key, const Scene& scene, size_t i,
   }
   // Trace: the outcome the implementation chose, if it is an acceptable one, else the primary outcome.
   const HitRecord identity = identityOf(got);
-  const HitRecord* chosen = &outcome.acceptable[0];
-  for (const HitRecord& a : outcome.acceptable)
-    if (sameOutcome(a, identity)) { chosen = &a; break; }
-  e.expected = *chosen;
+  size_t chosen = 0;
+  for (size_t k = 0; k < outcome.acceptable.size(); ++k)
+    if (sameOutcome(outcome.acceptable[k], identity)) { chosen = k; break; }
+  e.expected = outcome.acceptable[chosen];
   if (e.expected.hit) {
     e.kind = ObjectKind::Hit;
-    e.tol = tolerancesFor(scene, ray, e.expected);
+    e.tol = expected.tolerances.at(chosen);
   } else {
     e.kind = ObjectKind::Miss;
     e.tMax = ray.tMax;

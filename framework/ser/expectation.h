@@ -3,6 +3,7 @@
 
 #include <vector>
 
+#include "framework/expected/expected_file.h"
 #include "framework/reference/hit_record.h"
 #include "framework/reference/tolerance.h"
 #include "framework/scene/scene.h"
@@ -24,12 +25,13 @@ struct RayExpectation {
 
 // The record-hit inputs of every ray: the reference's hit for rays with exactly one acceptable outcome
 // that is a hit; invalid (the object stays empty) elsewhere. With-index uses another hit group record of the
-// same intersection type, so executing it proves the index was honoured.
-std::vector<HitInput> recordHitInputs(const Scene& scene, const std::vector<RayOutcome>& outcomes, Construct construct);
+// same intersection type, so executing it proves the index was honoured. `rays` is expectedFor(scene).rays.
+std::vector<HitInput> recordHitInputs(const Scene& scene, const std::vector<ExpectedRay>& rays, Construct construct);
 
 // The expectation for ray i, given what the probe returned (used only to pick, among equally acceptable
-// outcomes of an ambiguous ray, the one the implementation chose).
-RayExpectation expectationFor(const ProbeKey& key, const Scene& scene, size_t i, const RayOutcome& outcome,
+// outcomes of an ambiguous ray, the one the implementation chose). `expected` is expectedFor(scene).rays[i]:
+// the tolerances are the stored ones of the chosen outcome.
+RayExpectation expectationFor(const ProbeKey& key, const Scene& scene, size_t i, const ExpectedRay& expected,
                               const HitInput& input, const HitObjectRecord& got);
 
 // Cheap generation-time view: which object kinds ray i certainly produces in this probe (Unknown when it

@@ -1,0 +1,66 @@
+// expected/<scene>.jsonl: what the reference model says about every ray of one library scene, written once
+// by `runner/expected` (ser-expected) and committed, so that a change of the reference model or of a scene
+// shows up as a reviewable diff, and the cases read their expectations instead of recomputing them.
+//
+// Format (JSON lines, keys in a fixed order, doubles written so that they parse back bit-identical):
+//   line 1:     {"format":1,"scene":NAME,"rays":N,"fingerprint":"16 hex digits"}
+//   line 2+i:   {"ray":i,"ambiguity":"...","acceptable":[OUTCOME,...],"watertightness_violations":[RECORD,...]}
+// where OUTCOME is a RECORD (every HitRecord field, snake_case) with a "tolerances" object (tolerancesFor);
+// an infinite double (an overflowing error bound) is the string "inf" or "-inf".
+// The fingerprint is XXH3-64 of everything in the Scene that affects results (geometry, instances, hit
+// groups, miss count, rays; floats bit-exact; not the name), so a file made for another version of the
+// scene is refused instead of being trusted.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "framework/reference/hit_record.h"
+#include "framework/reference/tolerance.h"
+#include "framework/scene/scene.h"
+// ser::InputError ("FILE:LINE: what is wrong"), shared with the runner's other input files; header-only.
+#include "runner/input_error.h"
+
+namespace ser {
+
+struct ExpectedRay {
+  RayOutcome outcome;
+  std::vector<Tolerances> tolerances;  // one per outcome.acceptable, same order
+};
+
+struct ExpectedScene {
+  std::string scene;         // the header's scene name
+  uint64_t fingerprint = 0;  // the header's sceneFingerprint
+  std::vector<ExpectedRay> rays;
+};
+
+// XXH3-64 of every result-relevant field of the scene, floats by their bits.
+uint64_t sceneFingerprint(const Scene& scene);
+
+// The reference model's outcome and tolerances for every ray. Throws what traceReference throws, with
+// "scene NAME, ray I: " in front of the message.
+ExpectedScene computeExpected(const Scene& scene);
+
+// The file's text, every line ending in '\n'. Throws std::invalid_argument for a NaN, naming scene and ray.
+std::string formatExpected(const ExpectedScene& expected);
+std::string expectedText(const Scene& scene);  // formatExpected(computeExpected(scene))
+
+// The inverse of formatExpected. `path` is only used in messages. Throws InputError
+// "PATH:LINE: what is wrong" for text that is not valid JSON, a missing or unknown key, a value of the
+// wrong type, a ray index out of order, or a ray count that differs from the header's.
+ExpectedScene parseExpected(std::string_view text, const std::string& path);
+
+// Where the expected files are read from at run time: $SER_EXPECTED_DIR if set; else
+// <directory of the running binary>/../expected if it exists (the build tree's parent, or the bundle root,
+// where /proc/self/exe is lib/ld-linux-x86-64.so.2); else the source tree's expected/.
+std::string expectedDirectory();
+
+// The parsed <expectedDirectory()>/<scene.name>.jsonl, read once per scene. Throws InputError
+// "PATH: missing; run runner/expected" when there is no file, and
+// "PATH:1: generated for a different version of scene NAME; run runner/expected" when its fingerprint (or
+// scene name) is not this scene's.
+const ExpectedScene& expectedFor(const Scene& scene);
+
+}  // namespace ser
