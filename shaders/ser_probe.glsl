@@ -3,7 +3,7 @@
 // framework/ser/probe.h), then execute it; the executed closest-hit or miss writes a CaptureRecord.
 //
 // Bindings: 0 TLAS, 1 rays, 2 execution records, 3-4 sphere boxes (intersection_sphere.rint),
-// 5 hit-object records, 6 hit inputs (what record-hit encodes).
+// 5 hit-object records, 6 hit inputs (what record-hit encodes), 7 reorder control.
 //
 // The including shader defines PROBE_HERE to 1 in the one stage that probes. The others see only the
 // records: they use no SER at all (and glslang 16.6 emits an unused hitObjectAttribute variable without
@@ -62,6 +62,10 @@ layout(set = 0, binding = 1, scalar) readonly buffer Rays { RayInput rays[]; };
 layout(set = 0, binding = 2, scalar) buffer Executions { CaptureRecord executions[]; };
 layout(set = 0, binding = 5, scalar) buffer Probes { HitObjectRecord probes[]; };
 layout(set = 0, binding = 6, scalar) readonly buffer HitInputs { HitInput hitInputs[]; };
+layout(set = 0, binding = 7, scalar) readonly buffer ProbeControl {
+  uint reorderBits;  // the hint bit count of a hinted reorder
+  uint hintKind;     // ProbeHint (framework/ser/probe.h)
+};
 layout(buffer_reference, std430) readonly buffer ShaderRecordRef { uint id; };
 
 #if PROBE_HERE
@@ -112,8 +116,28 @@ void recordGetters(uint i, HitObject h) {
   probes[i] = p;
 }
 
-// Makes the hit object for ray i, records its getters and executes it with a payload that
-// tells the executed shader to capture.
+uint pcgHash(uint v) {
+  const uint s = v * 747796405u + 2891336453u;
+  const uint w = ((s >> ((s >> 28u) + 4u)) ^ s) * 277803737u;
+  return (w >> 22u) ^ w;
+}
+
+// The coherence hint of a hinted reorder (ProbeHint): fixed patterns, or what the hit object hit.
+uint hintFor(uint i, HitObject h) {
+  switch (hintKind) {
+    case 0u: return 0u;
+    case 1u: return 0xFFFFFFFFu;
+    case 2u: return reorderBits >= 32u ? 0u : (0xFFFFFFFFu << reorderBits);
+    case 3u: return 0x5A5A5A5Au;
+    case 4u: return pcgHash(i);
+    case 5u: return hoIsHit(h) ? uint(hoGetInstanceId(h)) : 0xFFu;
+    case 6u: return hoIsHit(h) ? uint(hoGetGeometryIndex(h)) : 0xFFu;
+    default: return hoIsHit(h) || hoIsMiss(h) ? hoGetSbtRecordIndex(h) : 0xFFu;
+  }
+}
+
+// Makes the hit object for ray i, optionally reorders, records its getters and executes it with a payload
+// that tells the executed shader to capture.
 layout(location = 2) rayPayloadEXT ProbePayload executePayload;
 layout(location = 3) rayPayloadEXT ProbePayload tracePayload;
 
@@ -122,9 +146,10 @@ void probeRay(uint i) {
   const HitInput hit = hitInputs[i];
   HitObject h;
   hoRecordEmpty(h);
-  ${CONSTRUCT}
-  recordGetters(i, h);
   executePayload.mode = CAPTURE;
-  hoExecute(h, 2);
+  ${CONSTRUCT}
+  ${REORDER}
+  recordGetters(i, h);
+  ${EXECUTE}
 }
 #endif  // PROBE_HERE

@@ -41,8 +41,47 @@ bool constructExists(Dialect d, Construct c) {
 
 Feature dialectFeature(Dialect d) { return d == Dialect::Ext ? Feature::SerExt : Feature::SerNv; }
 
+const char* probeReorderName(ProbeReorder r) {
+  switch (r) {
+    case ProbeReorder::None: return "none";
+    case ProbeReorder::Thread: return "thread";
+    case ProbeReorder::ThreadHint: return "thread_hint";
+    case ProbeReorder::ReorderExecute: return "reorder_execute";
+    case ProbeReorder::ReorderExecuteHint: return "reorder_execute_hint";
+    case ProbeReorder::TraceReorderExecute: return "trace_reorder_execute";
+    case ProbeReorder::TraceReorderExecuteHint: return "trace_reorder_execute_hint";
+  }
+  return "?";
+}
+
+bool probeReorderExists(Dialect d, ProbeReorder r) {
+  // The fused forms are EXT only.
+  return d == Dialect::Ext || r == ProbeReorder::None || r == ProbeReorder::Thread || r == ProbeReorder::ThreadHint;
+}
+
+bool probeReorderHasHint(ProbeReorder r) {
+  return r == ProbeReorder::ThreadHint || r == ProbeReorder::ReorderExecuteHint ||
+         r == ProbeReorder::TraceReorderExecuteHint;
+}
+
+const char* probeHintName(ProbeHint h) {
+  switch (h) {
+    case ProbeHint::Zero: return "zero";
+    case ProbeHint::AllOnes: return "all_ones";
+    case ProbeHint::AboveBits: return "above_bits";
+    case ProbeHint::Uniform: return "uniform";
+    case ProbeHint::PerLane: return "per_lane";
+    case ProbeHint::InstanceId: return "instance_id";
+    case ProbeHint::GeometryIndex: return "geometry_index";
+    case ProbeHint::SbtRecord: return "sbt_record";
+  }
+  return "?";
+}
+
 std::string ProbeKey::name() const {
-  return std::string(dialectName(dialect)) + "." + constructName(construct) + "." + stageName(stage);
+  std::string n = std::string(dialectName(dialect)) + "." + constructName(construct) + "." + stageName(stage);
+  if (reorder != ProbeReorder::None) n += std::string(".") + probeReorderName(reorder);
+  return n;
 }
 
 namespace {
@@ -84,9 +123,37 @@ uint32_t probeRecursionDepth(const ProbeKey& key) {
   return key.stage == Stage::Raygen ? 1 : 2;
 }
 
+// The ${REORDER} and ${EXECUTE} points of ser_probe.glsl, and the construction the fused trace replaces.
+void reorderCode(ProbeReorder r, std::string& construct, std::string& reorder, std::string& execute) {
+  const std::string traceArgs =
+      "h, tlas, r.flags, r.cullMask, r.sbtOffset, r.sbtStride, r.missIndex, r.origin, r.tMin, r.direction, r.tMax";
+  reorder = "";
+  execute = "hoExecute(h, 2);";
+  switch (r) {
+    case ProbeReorder::None: break;
+    case ProbeReorder::Thread: reorder = "reorderThread(h);"; break;
+    case ProbeReorder::ThreadHint: reorder = "reorderThread(h, hintFor(i, h), reorderBits);"; break;
+    case ProbeReorder::ReorderExecute: execute = "hoReorderExecute(h, 2);"; break;
+    case ProbeReorder::ReorderExecuteHint: execute = "hoReorderExecute(h, hintFor(i, h), reorderBits, 2);"; break;
+    // The fused trace traces, reorders and executes at once; the getters are read from h afterwards.
+    case ProbeReorder::TraceReorderExecute:
+      construct = "hoTraceReorderExecute(" + traceArgs + ", 2);";
+      execute = "";
+      break;
+    case ProbeReorder::TraceReorderExecuteHint:
+      construct = "hoTraceReorderExecute(" + traceArgs + ", hintFor(i, h), reorderBits, 2);";
+      execute = "";
+      break;
+  }
+}
+
 std::vector<ProbeShader> probeShaders(const ProbeKey& key) {
+  std::string construct = constructCode(key.construct), reorder, execute;
+  reorderCode(key.reorder, construct, reorder, execute);
   Substitutions common = {{"DIALECT", key.dialect == Dialect::Ext ? "EXT" : "NV"},
-                          {"CONSTRUCT", constructCode(key.construct)}};
+                          {"CONSTRUCT", construct},
+                          {"REORDER", reorder},
+                          {"EXECUTE", execute}};
   auto with = [&](const char* point, bool on) {
     Substitutions s = common;
     s[point] = on ? "1" : "0";
@@ -104,9 +171,11 @@ std::vector<ProbeShader> probeShaders(const ProbeKey& key) {
 
 namespace {
 
-// The layout every probe shares: 0 TLAS, 1 rays, 2 executions, 3 box table, 4 boxes, 5 probes, 6 hit inputs.
+// The layout every probe shares: 0 TLAS, 1 rays, 2 executions, 3 box table, 4 boxes, 5 probes, 6 hit inputs,
+// 7 reorder control (bits, hint kind).
 Bindings probeBindings(VkAccelerationStructureKHR tlas, const Buffer& rays, const Buffer& executions,
-                       const Buffer& table, const Buffer& boxes, const Buffer& probes, const Buffer& inputs) {
+                       const Buffer& table, const Buffer& boxes, const Buffer& probes, const Buffer& inputs,
+                       const Buffer& control) {
   return Bindings()
       .accelerationStructure(0, tlas)
       .storageBuffer(1, rays)
@@ -114,7 +183,8 @@ Bindings probeBindings(VkAccelerationStructureKHR tlas, const Buffer& rays, cons
       .storageBuffer(3, table)
       .storageBuffer(4, boxes)
       .storageBuffer(5, probes)
-      .storageBuffer(6, inputs);
+      .storageBuffer(6, inputs)
+      .storageBuffer(7, control);
 }
 
 struct ProbePipeline {
@@ -136,8 +206,10 @@ RtPipelineDesc probeDesc(const ProbeKey& key) {
 }  // namespace
 
 const ProbeResult& runProbe(Session& session, const ProbeKey& key, const Scene& scene,
-                            const std::vector<HitInput>& inputs) {
-  return session.shared<ProbeResult>("probe.result." + key.name() + "." + scene.name, [&] {
+                            const std::vector<HitInput>& inputs, ProbeHint hint, uint32_t bits) {
+  const std::string id = "probe.result." + key.name() + "." + scene.name + "." + probeHintName(hint) + "." +
+                         std::to_string(bits);
+  return session.shared<ProbeResult>(id, [&] {
     Device& device = session.device({Feature::RayTracingPipeline, dialectFeature(key.dialect)});
     SceneAccel accel(device, scene);
     constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
@@ -152,7 +224,10 @@ const ProbeResult& runProbe(Session& session, const ProbeKey& key, const Scene& 
     Buffer tableBuffer = makeBuffer(device, std::span<const uint32_t>(table), kStorage);
     Buffer boxBuffer = makeBuffer(device, std::span<const Aabb>(boxes), kStorage);
     Buffer inputBuffer = makeBuffer(device, std::span<const HitInput>(inputs), kStorage);
-    const Bindings bindings = probeBindings(accel.tlas(), rays, executions, tableBuffer, boxBuffer, probes, inputBuffer);
+    const uint32_t control[2] = {bits, static_cast<uint32_t>(hint)};
+    Buffer controlBuffer = makeBuffer(device, std::span<const uint32_t>(control), kStorage);
+    const Bindings bindings =
+        probeBindings(accel.tlas(), rays, executions, tableBuffer, boxBuffer, probes, inputBuffer, controlBuffer);
 
     auto& shared = session.shared<ProbePipeline>("probe.pipeline." + key.name(), [&] {
       auto p = std::make_unique<ProbePipeline>();

@@ -29,11 +29,30 @@ const char* stageName(Stage s);          // "raygen", "closest_hit", "miss"
 bool constructExists(Dialect d, Construct c);  // record-hit forms are NV only
 Feature dialectFeature(Dialect d);
 
+// A reorder between making the hit object and using it (ray generation only), or a fused form.
+enum class ProbeReorder {
+  None,
+  Thread,          // reorderThread(h)
+  ThreadHint,      // reorderThread(h, hint, bits)
+  ReorderExecute,  // hitObjectReorderExecuteEXT(h, payload) instead of execute (EXT)
+  ReorderExecuteHint,       // hitObjectReorderExecuteEXT(h, hint, bits, payload) (EXT)
+  TraceReorderExecute,      // hitObjectTraceReorderExecuteEXT(h, ..., payload) instead of trace + execute (EXT)
+  TraceReorderExecuteHint,  // ... with hint and bits (EXT)
+};
+const char* probeReorderName(ProbeReorder r);  // "thread", "thread_hint", "reorder_execute", ...
+bool probeReorderExists(Dialect d, ProbeReorder r);
+bool probeReorderHasHint(ProbeReorder r);
+
+// The hint given to a hinted reorder: the five of reorder.h plus three derived from the hit.
+enum class ProbeHint : uint32_t { Zero, AllOnes, AboveBits, Uniform, PerLane, InstanceId, GeometryIndex, SbtRecord };
+const char* probeHintName(ProbeHint h);
+
 struct ProbeKey {
   Dialect dialect;
   Construct construct;
   Stage stage;
-  std::string name() const;  // "nv.trace.raygen"
+  ProbeReorder reorder = ProbeReorder::None;
+  std::string name() const;  // "nv.trace.raygen", "ext.trace.raygen.reorder_execute"
 };
 
 // shaders/ser_probe.glsl: HitObjectRecord (scalar layout).
@@ -95,6 +114,7 @@ uint32_t probeRecursionDepth(const ProbeKey& key);
 // Runs the probe over every ray of `scene` (record-hit inputs from `inputs`, one per ray). The result is
 // cached in the session, so every case of one (key, scene) batch shares one dispatch.
 const ProbeResult& runProbe(Session& session, const ProbeKey& key, const Scene& scene,
-                            const std::vector<HitInput>& inputs);
+                            const std::vector<HitInput>& inputs, ProbeHint hint = ProbeHint::Zero,
+                            uint32_t bits = 0);
 
 }  // namespace ser

@@ -23,6 +23,12 @@ std::vector<ProbeKey> allKeys() {
                         Construct::RecordHitWithIndex})
       for (Stage s : {Stage::Raygen, Stage::ClosestHit, Stage::Miss})
         if (constructExists(d, c)) keys.push_back({d, c, s});
+  // Reorders and the fused forms: ray generation only, on traced objects.
+  for (Dialect d : {Dialect::Ext, Dialect::Nv})
+    for (ProbeReorder r : {ProbeReorder::Thread, ProbeReorder::ThreadHint, ProbeReorder::ReorderExecute,
+                           ProbeReorder::ReorderExecuteHint, ProbeReorder::TraceReorderExecute,
+                           ProbeReorder::TraceReorderExecuteHint})
+      if (probeReorderExists(d, r)) keys.push_back({d, Construct::Trace, Stage::Raygen, r});
   return keys;
 }
 
@@ -61,6 +67,12 @@ TEST(ReorderMirror, MatchesHandComputedWords) {
 }
 
 // A template that uses a function the dialect lacks must fail to compile, not silently test something else.
+TEST(ProbeCompile, FusedFormsDoNotExistInNv) {
+  ProbeKey key{Dialect::Nv, Construct::Trace, Stage::Raygen, ProbeReorder::ReorderExecute};
+  const ProbeShader s = probeShaders(key)[0];
+  EXPECT_THROW(compileGlsl(instantiateFile(s.file, s.subs), s.stage, s.file), ShaderError);
+}
+
 TEST(ProbeCompile, RecordHitDoesNotExistInExt) {
   ProbeKey key{Dialect::Ext, Construct::RecordHit, Stage::Raygen};
   const ProbeShader s = probeShaders(key)[0];
