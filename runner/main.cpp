@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
   Outputs outputs;
   std::vector<std::string> caselists, merge, childCases;
   unsigned jobs = 1;
-  size_t batchSize = 100;
+  size_t batchSize = 500;
   double timeout = 60;
   int retries = 1, attempt = 0;
   app.add_flag("--list", list, "print the names of the selected cases, one per line, and exit");
@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
   isolation->add_option("--jobs", jobs, "child processes at once (default 1)")->check(CLI::Range(1u, 256u));
   isolation->add_option("--timeout", timeout, "seconds without progress before a case is a Timeout (default 60)")
       ->check(CLI::PositiveNumber);
-  isolation->add_option("--batch-size", batchSize, "cases per child process (default 100)")->check(CLI::Range(1, 100000));
+  isolation->add_option("--batch-size", batchSize, "cases per child process (default 500)")->check(CLI::Range(1, 100000));
   isolation->add_option("--retries", retries, "times a new failure is run again to tell a flake (default 1)")
       ->check(CLI::Range(0, 10));
   isolation->add_option("--fails", fails, "baseline: expected failures, 'case.name,Status' per line")->type_name("FILE");

@@ -18,7 +18,7 @@ namespace ser {
 struct SupervisorOptions {
   std::vector<std::string> childCommand;  // the command that starts a child, up to the case names
   unsigned jobs = 1;
-  size_t batchSize = 100;
+  size_t batchSize = 500;
   double timeoutSeconds = 60;  // per case: no START or END within this many seconds is a hang
 };
 
