@@ -47,10 +47,12 @@ const std::vector<std::unique_ptr<SceneData>>& sceneData() {
   return data;
 }
 
-Result runGetter(Session& session, const ProbeKey& key, const SceneData& d, const Getter& getter) {
+// Checks `getters` on every ray where they are defined. `hint` and `bits` feed a hinted reorder.
+Result runGetters(Session& session, const ProbeKey& key, const SceneData& d, const std::vector<const Getter*>& getters,
+                  ProbeHint hint = ProbeHint::Zero, uint32_t bits = 0) {
   const Scene& scene = *d.scene;
   const std::vector<HitInput>& inputs = d.inputs.at(key.construct);
-  const ProbeResult& result = runProbe(session, key, scene, inputs);
+  const ProbeResult& result = runProbe(session, key, scene, inputs, hint, bits);
   Expectations expect;
   auto errors = std::make_shared<ErrorStats>();
   size_t rays = 0;
@@ -63,9 +65,14 @@ Result runGetter(Session& session, const ProbeKey& key, const SceneData& d, cons
                                       : std::string("the probe did not run in the ") + stageName(key.stage) + " shader");
       continue;
     }
-    if (!ran || !(getter.kinds & kindBit(x.kind))) continue;
-    getter.check({i, scene.rays[i], x, got, result.executions[i]}, expect, *errors);
-    ++rays;
+    if (!ran) continue;
+    bool checked = false;
+    for (const Getter* getter : getters) {
+      if (!(getter->kinds & kindBit(x.kind)) || (getter->extOnly && key.dialect != Dialect::Ext)) continue;
+      getter->check({i, scene.rays[i], x, got, result.executions[i]}, expect, *errors);
+      checked = true;
+    }
+    rays += checked;
   }
   Result r = expect.result();
   r.message = std::to_string(rays) + " rays, " + r.message;
@@ -90,8 +97,55 @@ std::vector<Case> hitObjectFamily() {
                                      "." + g.name + "." + stageName(stage) + "." + d->scene->name;
             const SceneData* data = d.get();
             cases.push_back({name, {Feature::RayTracingPipeline, dialectFeature(dialect)}, nullptr,
-                             [key, data, &g](Session& s) { return runGetter(s, key, *data, g); }});
+                             [key, data, &g](Session& s) { return runGetters(s, key, *data, {&g}); }});
           }
+        }
+      }
+    }
+  return cases;
+}
+
+// The library's core scenes; the extreme ones (numerical stress) add nothing to reorder coverage.
+bool coreScene(const Scene& s) {
+  for (const char* prefix : {"extreme_", "watertight_", "grazing_", "degenerate_"})
+    if (s.name.rfind(prefix, 0) == 0) return false;
+  return true;
+}
+
+// ser.<dialect>.reorder.hit_object.<form>.<getter>.<scene>: reorderThread(h) between trace and use, and the
+// EXT fused forms, must leave every getter and the execution exactly as without them (a reorder is
+// functionally invisible; TraceRay + ReorderThread + ExecuteShader equals traceRayEXT).
+// ser.<dialect>.reorder.hit_object.<form>.bits_<N>.<hint>: the hinted forms, every bit count 0..32 and
+// every hint kind (fixed patterns and values from the hit), all getters at once on the multi_instance scene.
+std::vector<Case> reorderHitObjectFamily() {
+  std::vector<Case> cases;
+  std::vector<const Getter*> all;
+  for (const Getter& g : hitObjectGetters()) all.push_back(&g);
+  const FeatureSet base{Feature::RayTracingPipeline};
+  for (Dialect dialect : kDialects)
+    for (ProbeReorder r : {ProbeReorder::Thread, ProbeReorder::ThreadHint, ProbeReorder::ReorderExecute,
+                           ProbeReorder::ReorderExecuteHint, ProbeReorder::TraceReorderExecute,
+                           ProbeReorder::TraceReorderExecuteHint}) {
+      if (!probeReorderExists(dialect, r)) continue;
+      const ProbeKey key{dialect, Construct::Trace, Stage::Raygen, r};
+      const FeatureSet features = base | FeatureSet{dialectFeature(dialect)};
+      const std::string prefix = std::string("ser.") + dialectName(dialect) + ".reorder.hit_object." + probeReorderName(r) + ".";
+      for (const auto& d : sceneData()) {
+        const SceneData* data = d.get();
+        if (probeReorderHasHint(r)) {
+          if (d->scene->name != "multi_instance") continue;
+          for (uint32_t bits = 0; bits <= 32; ++bits)
+            for (ProbeHint h : {ProbeHint::Zero, ProbeHint::AllOnes, ProbeHint::AboveBits, ProbeHint::Uniform,
+                                ProbeHint::PerLane, ProbeHint::InstanceId, ProbeHint::GeometryIndex, ProbeHint::SbtRecord})
+              cases.push_back({prefix + "bits_" + std::to_string(bits) + "." + probeHintName(h), features, nullptr,
+                               [key, data, all, h, bits](Session& s) { return runGetters(s, key, *data, all, h, bits); }});
+          continue;
+        }
+        if (!coreScene(*d->scene)) continue;
+        for (const Getter& g : hitObjectGetters()) {
+          if (g.extOnly && dialect != Dialect::Ext) continue;
+          cases.push_back({prefix + g.name + "." + d->scene->name, features, nullptr,
+                           [key, data, &g](Session& s) { return runGetters(s, key, *data, {&g}); }});
         }
       }
     }
@@ -100,4 +154,5 @@ std::vector<Case> hitObjectFamily() {
 
 }  // namespace
 SER_FAMILY(hitObjectFamily);
+SER_FAMILY(reorderHitObjectFamily);
 }  // namespace ser

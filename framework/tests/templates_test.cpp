@@ -34,6 +34,7 @@ TEST(Templates, UnterminatedPoint) {
 TEST(Templates, IncludesAreExpandedBeforeSubstitution) {
   // ser_probe.rgen's ${CONSTRUCT} point lives in the included ser_probe.glsl.
   const std::string text = instantiateFile("ser_probe.rgen", {{"DIALECT", "NV"}, {"CONSTRUCT", "/*made*/"},
+                                                              {"REORDER", ""}, {"EXECUTE", ""},
                                                               {"PROBE_IN_RAYGEN", "1"}});
   EXPECT_NE(text.find("/*made*/"), std::string::npos);
   EXPECT_EQ(text.find("#include \"ser_probe.glsl\""), std::string::npos);
