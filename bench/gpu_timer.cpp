@@ -1,0 +1,55 @@
+#include "bench/gpu_timer.h"
+
+#include <algorithm>
+#include <vector>
+
+#include "framework/vk/check.h"
+#include "framework/vk/device.h"
+
+namespace ser {
+
+GpuTimer::GpuTimer(Device& device) : device_(device) {
+  // Queried here rather than kept in DeviceInfo: only the benchmark needs them.
+  VkPhysicalDeviceProperties props;
+  vkGetPhysicalDeviceProperties(device.info().handle, &props);
+  uint32_t count = 0;
+  vkGetPhysicalDeviceQueueFamilyProperties(device.info().handle, &count, nullptr);
+  std::vector<VkQueueFamilyProperties> families(count);
+  vkGetPhysicalDeviceQueueFamilyProperties(device.info().handle, &count, families.data());
+  const uint32_t bits = families.at(device.queueFamily()).timestampValidBits;
+  if (bits == 0 || props.limits.timestampPeriod <= 0)
+    throw NotSupportedError("the queue family has no timestamps (timestampValidBits 0)");
+  period_ = props.limits.timestampPeriod;
+  mask_ = bits >= 64 ? ~0ull : (1ull << bits) - 1;
+  VkQueryPoolCreateInfo info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+  info.queryType = VK_QUERY_TYPE_TIMESTAMP;
+  info.queryCount = 2;
+  SER_VK(vkCreateQueryPool(device.handle(), &info, nullptr, &pool_));
+}
+
+GpuTimer::~GpuTimer() {
+  if (pool_) vkDestroyQueryPool(device_.handle(), pool_, nullptr);
+}
+
+double GpuTimer::time(const std::function<void(VkCommandBuffer)>& work) {
+  device_.submit([&](VkCommandBuffer cmd) {
+    vkCmdResetQueryPool(cmd, pool_, 0, 2);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, pool_, 0);
+    work(cmd);
+    vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, pool_, 1);
+  });
+  uint64_t stamps[2] = {};
+  SER_VK(vkGetQueryPoolResults(device_.handle(), pool_, 0, 2, sizeof stamps, stamps, sizeof(uint64_t),
+                               VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+  const uint64_t ticks = ((stamps[1] & mask_) - (stamps[0] & mask_)) & mask_;  // survives one wrap
+  return static_cast<double>(ticks) * period_;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
+}  // namespace ser

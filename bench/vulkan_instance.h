@@ -1,0 +1,32 @@
+// The Vulkan instance and the chosen device, behind a wrapper: ser::Instance (framework/vk/instance.h) and
+// ser::Instance (framework/scene/scene.h, a TLAS instance) share a name, so no translation unit can see both;
+// main.cpp sees scenes, vulkan_instance.cpp the Vulkan one.
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "framework/vk/device_info.h"
+
+namespace ser {
+
+// No loader, driver or device matching the selector (ser::NoDeviceError, rethrown).
+struct BenchNoDevice : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class BenchInstance {
+ public:
+  // `selector`: a device index or name substring, empty for the first device.
+  BenchInstance(bool validation, const std::string& selector);
+  ~BenchInstance();
+  const DeviceInfo& device() const { return *device_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  const DeviceInfo* device_ = nullptr;
+};
+
+}  // namespace ser

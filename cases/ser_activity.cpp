@@ -1,0 +1,78 @@
+// ser.<dialect>.reorder.activity.<mode>: does reorderThread actually reorder? On the divergent scene of
+// shaders/ser_activity.glsl (256 instances, 8 closest-hit shaders plus the miss shader, rays scattered so
+// neighbouring lanes run different shaders), ray generation counts with subgroup operations how many
+// distinct keys (the shader a lane will execute, which is also its hint) each subgroup carries, before and
+// after the reorder. Coherence is the mean of that count over subgroups (framework/ser/activity.h).
+//
+// The specification (VK_EXT_ray_tracing_invocation_reorder, reordering hint REORDER) promises that
+// conditions exist under which reordering changes the order of invocations; CTS asks this of one pixel.
+// Here, under REORDER: Pass when coherence improves by at least kActivityMinImprovement, QualityWarning
+// when it does not. Under NONE (the no-op fallback): NotSupported, with the figures in the message.
+// Either way, a lost, duplicated or changed invocation, or a subgroup count that disagrees with the lanes
+// in the subgroup, is a Fail.
+//
+// Cases (per dialect): hit_object, hit_object_hint, hint_only (3; 6 in all), one dispatch each.
+#include <memory>
+
+#include "framework/core/case.h"
+#include "framework/core/session.h"
+#include "framework/ser/activity.h"
+#include "framework/vk/accel.h"
+#include "framework/vk/device.h"
+
+namespace ser {
+namespace {
+
+constexpr uint32_t kActivityLaunch = 4096;  // 128 subgroups of 32, 512 of 8
+constexpr Dialect kDialects[] = {Dialect::Ext, Dialect::Nv};
+constexpr ActivityMode kModes[] = {ActivityMode::HitObject, ActivityMode::HitObjectHint, ActivityMode::HintOnly};
+
+std::optional<std::string> subgroupSupport(const DeviceInfo& info) {
+  if (!(info.subgroupStages & VK_SHADER_STAGE_RAYGEN_BIT_KHR))
+    return "subgroup operations are not supported in ray generation shaders on " + info.name;
+  const VkSubgroupFeatureFlags needed = VK_SUBGROUP_FEATURE_BALLOT_BIT | VK_SUBGROUP_FEATURE_ARITHMETIC_BIT;
+  if ((info.subgroupOperations & needed) != needed)
+    return "subgroup ballot and arithmetic operations are not supported on " + info.name;
+  return std::nullopt;
+}
+
+const std::optional<SerInfo>& serInfo(const DeviceInfo& info, Dialect d) {
+  return d == Dialect::Ext ? info.serExt : info.serNv;
+}
+
+Result judge(Session& session, Dialect d, ActivityMode mode) {
+  Device& device = session.device({Feature::RayTracingPipeline, dialectFeature(d)});
+  SceneAccel accel(device, activityScene());
+  ActivityPipeline pipeline(device, accel.tlas(), d, mode, true, kActivityLaunch);
+  device.submit([&](VkCommandBuffer cmd) { pipeline.record(cmd, kActivityLaunch); });
+  const CoherenceFigures c = coherence(pipeline.activity().read<uint32_t>(), kActivityLaunch);
+
+  const auto& ser = serInfo(session.info(), d);
+  const VkRayTracingInvocationReorderModeEXT hint = ser ? ser->hint : VK_RAY_TRACING_INVOCATION_REORDER_MODE_NONE_EXT;
+  const std::string figures = c.describe() + " (reordering hint " + reorderModeName(hint) + ")";
+  if (!c.errors.empty()) {
+    std::string m = figures + "\n";
+    for (const std::string& e : c.errors) m += e + "\n";
+    return Result::fail(m);
+  }
+  if (hint != VK_RAY_TRACING_INVOCATION_REORDER_MODE_REORDER_EXT)
+    return Result::notSupported("the reordering hint is " + reorderModeName(hint) +
+                                ": the implementation never reorders, so there is no activity to measure; " + figures);
+  if (c.change() <= -kActivityMinImprovement) return Result::pass(figures);
+  return Result::qualityWarning("reorderThread did not make subgroups measurably more coherent (needed at least " +
+                                std::to_string(int(kActivityMinImprovement * 100)) + "% fewer distinct keys): " + figures);
+}
+
+std::vector<Case> activityFamily() {
+  std::vector<Case> cases;
+  for (Dialect d : kDialects)
+    for (ActivityMode m : kModes)
+      cases.push_back({std::string("ser.") + dialectName(d) + ".reorder.activity." + activityModeName(m),
+                       {Feature::RayTracingPipeline, dialectFeature(d)}, subgroupSupport,
+                       [d, m](Session& s) { return judge(s, d, m); }});
+  return cases;
+}
+
+}  // namespace
+SER_FAMILY(activityFamily);
+}  // namespace ser

@@ -1,0 +1,205 @@
+#include "framework/ser/activity.h"
+
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <set>
+
+#include "framework/vk/device.h"
+#include "framework/vk/shader_program.h"
+
+namespace ser {
+
+const char* activityModeName(ActivityMode m) {
+  switch (m) {
+    case ActivityMode::Plain: return "plain";
+    case ActivityMode::HitObject: return "hit_object";
+    case ActivityMode::HitObjectHint: return "hit_object_hint";
+    case ActivityMode::HintOnly: return "hint_only";
+  }
+  return "?";
+}
+
+bool activityModeUsesSer(ActivityMode m) { return m != ActivityMode::Plain; }
+
+uint32_t activityHash(uint32_t v) {
+  const uint32_t s = v * 747796405u + 2891336453u;
+  const uint32_t w = ((s >> ((s >> 28u) + 4u)) ^ s) * 277803737u;
+  return (w >> 22u) ^ w;
+}
+
+uint32_t activityMaterial(uint32_t instance) { return activityHash(instance ^ 0xA5A5u) % kActivityMaterials; }
+
+uint32_t activityExpectedKey(uint32_t ray) {
+  const uint32_t h = activityHash(ray);
+  if (((h >> 16) & 7u) == 0) return kActivityMissKey;
+  return activityMaterial(h % kActivityInstances);
+}
+
+const Scene& activityScene() {
+  static const Scene scene = [] {
+    Scene s;
+    s.name = "activity_divergent";
+    // One unit quad (two triangles) in z = 0, instanced on a grid with spacing 2.
+    Triangles quad{{{-0.5f, -0.5f, 0}, {0.5f, -0.5f, 0}, {0.5f, 0.5f, 0}, {-0.5f, 0.5f, 0}}, {0, 1, 2, 0, 2, 3}};
+    s.blases.push_back(Blas{{Geometry{quad, true}}});
+    for (uint32_t t = 0; t < kActivityInstances; ++t) {
+      Instance in;
+      in.transform = Transform::translation({2.0f * (t % kActivityGridSide), 2.0f * (t / kActivityGridSide), 0});
+      in.customIndex = t;
+      in.sbtOffset = activityMaterial(t);  // hit record = material = closest-hit shader
+      in.flags = kInstanceCullDisable;
+      s.instances.push_back(in);
+    }
+    s.hitGroups.assign(kActivityMaterials, HitGroup{});
+    return s;
+  }();
+  return scene;
+}
+
+namespace {
+
+std::string reorderCode(ActivityMode m) {
+  const std::string bits = std::to_string(kActivityHintBits) + "u";
+  switch (m) {
+    case ActivityMode::Plain: return "";
+    case ActivityMode::HitObject: return "reorderThread(h);";
+    case ActivityMode::HitObjectHint: return "reorderThread(h, key, " + bits + ");";
+    case ActivityMode::HintOnly: return "reorderThread(key, " + bits + ");";
+  }
+  return "";
+}
+
+}  // namespace
+
+std::vector<ActivityShader> activityShaders(Dialect dialect, ActivityMode mode, bool record) {
+  const bool ser = activityModeUsesSer(mode);
+  std::vector<ActivityShader> shaders = {
+      {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_activity.rgen",
+       {{"DIALECT", dialect == Dialect::Ext ? "EXT" : "NV"},
+        {"SER", ser ? "1" : "0"},
+        {"RECORD", record && ser ? "1" : "0"},
+        {"REORDER", reorderCode(mode)}}},
+      {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_activity.rmiss", {}},
+  };
+  for (uint32_t m = 0; m < kActivityMaterials; ++m)
+    shaders.push_back({VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_activity.rchit", {{"MATERIAL", std::to_string(m)}}});
+  return shaders;
+}
+
+ActivityPipeline::ActivityPipeline(Device& device, VkAccelerationStructureKHR tlas, Dialect dialect,
+                                   ActivityMode mode, bool record, uint32_t maxRays, MemoryKind results)
+    : results_(device, sizeof(uint32_t) * maxRays, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, results),
+      activity_(device, record ? sizeof(uint32_t) * kActivityWords * maxRays : 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT) {
+  if (results_.mapped()) results_.fill(0);
+  activity_.fill(0);
+  const Bindings bindings =
+      Bindings().accelerationStructure(0, tlas).storageBuffer(1, results_).storageBuffer(2, activity_);
+  layout_ = std::make_shared<DescriptorLayout>(device, bindings);
+  RtPipelineDesc desc;
+  const auto shaders = activityShaders(dialect, mode, record);
+  desc.raygen.push_back(addShader(desc, shaders[0].stage, shaders[0].file, shaders[0].subs));
+  desc.miss.push_back(addShader(desc, shaders[1].stage, shaders[1].file, shaders[1].subs));
+  for (size_t k = 2; k < shaders.size(); ++k) {
+    HitGroupDesc g;
+    g.closestHit = addShader(desc, shaders[k].stage, shaders[k].file, shaders[k].subs);
+    desc.hit.push_back(g);
+  }
+  pipeline_ = std::make_unique<RtPipeline>(device, desc, layout_->pipelineLayout());
+  set_ = std::make_unique<DescriptorSet>(device, layout_, bindings);
+  // Groups: 0 raygen, 1 miss, 2 + m the closest-hit of material m; hit record m is group 2 + m.
+  SbtDesc sbt{{0, {}}, {{1, {}}}, {}, {}};
+  for (uint32_t m = 0; m < kActivityMaterials; ++m) sbt.hit.push_back({2 + m, {}});
+  sbt_ = std::make_unique<Sbt>(device, *pipeline_, sbt);
+}
+
+void ActivityPipeline::record(VkCommandBuffer cmd, uint32_t rays) const {
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, pipeline_->handle());
+  set_->bind(cmd);
+  traceRays(cmd, *sbt_, rays);
+}
+
+namespace {
+
+std::string fixed(double v, int digits = 2) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
+// One side's figures, and the errors of its subgroup counts: every lane of a subgroup must report the same
+// active-lane and distinct-key counts, and they must match the keys the CPU sees in that subgroup.
+SideFigures side(const std::vector<uint32_t>& w, uint32_t rays, uint32_t base, const char* name,
+                 std::vector<std::string>& errors) {
+  struct Group {
+    std::set<uint32_t> keys;
+    uint32_t members = 0, lanes = 0, distinct = 0;
+    bool consistent = true;
+  };
+  std::map<uint32_t, Group> groups;
+  for (uint32_t i = 0; i < rays; ++i) {
+    const uint32_t* r = &w[size_t(i) * kActivityWords + base];
+    auto [it, fresh] = groups.try_emplace(r[kActSubgroup]);
+    Group& g = it->second;
+    if (fresh) { g.lanes = r[kActLanes]; g.distinct = r[kActDistinct]; }
+    g.consistent = g.consistent && g.lanes == r[kActLanes] && g.distinct == r[kActDistinct];
+    g.keys.insert(r[kActKey]);
+    g.members += 1;
+  }
+  SideFigures f;
+  f.subgroups = static_cast<uint32_t>(groups.size());
+  double distinct = 0, lanes = 0;
+  for (const auto& [leader, g] : groups) {
+    distinct += g.distinct;
+    lanes += g.lanes;
+    if (errors.size() >= 8) continue;
+    if (!g.consistent)
+      errors.push_back(std::string(name) + ": the lanes of the subgroup led by invocation " + std::to_string(leader) +
+                       " disagree on its active-lane or distinct-key count");
+    else if (g.members != g.lanes || g.keys.size() != g.distinct)
+      errors.push_back(std::string(name) + ": the subgroup led by invocation " + std::to_string(leader) + " has " +
+                       std::to_string(g.members) + " members carrying " + std::to_string(g.keys.size()) +
+                       " distinct keys, but its subgroup operations counted " + std::to_string(g.lanes) +
+                       " active lanes and " + std::to_string(g.distinct) + " distinct keys");
+  }
+  if (f.subgroups) {
+    f.meanDistinct = distinct / f.subgroups;
+    f.meanLanes = lanes / f.subgroups;
+  }
+  return f;
+}
+
+}  // namespace
+
+CoherenceFigures coherence(const std::vector<uint32_t>& w, uint32_t rays) {
+  CoherenceFigures c;
+  auto error = [&](uint32_t i, const std::string& what) {
+    if (c.errors.size() < 8) c.errors.push_back("invocation " + std::to_string(i) + ": " + what);
+  };
+  uint32_t moved = 0;
+  for (uint32_t i = 0; i < rays; ++i) {
+    const uint32_t* r = &w[size_t(i) * kActivityWords];
+    const uint32_t want = activityExpectedKey(i);
+    if (r[kActDone] != 1) error(i, "finished " + std::to_string(r[kActDone]) + " times, not once");
+    if (r[kActKey] != want) error(i, "key before the reorder " + std::to_string(r[kActKey]) + ", expected " + std::to_string(want));
+    if (r[kActAfter + kActKey] != want)
+      error(i, "key after the reorder " + std::to_string(r[kActAfter + kActKey]) + ", expected " + std::to_string(want));
+    if (r[kActExecutedKey] != want)
+      error(i, "executed the shader of key " + std::to_string(r[kActExecutedKey]) + ", expected " + std::to_string(want));
+    if (r[kActSubgroup] != r[kActAfter + kActSubgroup] || r[kActLane] != r[kActAfter + kActLane]) ++moved;
+  }
+  c.before = side(w, rays, 0, "before the reorder", c.errors);
+  c.after = side(w, rays, kActAfter, "after the reorder", c.errors);
+  c.moved = rays ? double(moved) / rays : 0;
+  return c;
+}
+
+std::string CoherenceFigures::describe() const {
+  return "distinct keys per subgroup " + fixed(before.meanDistinct) + " before reorderThread, " +
+         fixed(after.meanDistinct) + " after (" + (change() <= 0 ? "" : "+") + fixed(100 * change(), 1) +
+         "%); subgroups " + std::to_string(before.subgroups) + " -> " + std::to_string(after.subgroups) +
+         ", mean active lanes " + fixed(before.meanLanes, 1) + " -> " + fixed(after.meanLanes, 1) + "; " +
+         fixed(100 * moved, 1) + "% of invocations changed subgroup or lane";
+}
+
+}  // namespace ser

@@ -1,0 +1,109 @@
+// Reorder activity on a divergent scene, and the pipeline the SER benchmark (bench/) times: the scene of
+// shaders/ser_activity.glsl (many instances, one closest-hit shader per material, rays scattered so that
+// neighbouring lanes run different shaders), traced plainly or into a hit object that is reordered before it
+// executes. With recording on, ray generation writes per invocation the subgroup it is in and the number of
+// distinct keys its subgroup carries, before and after reorderThread; coherence() turns that into figures.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "framework/scene/scene.h"
+#include "framework/ser/probe.h"
+#include "framework/vk/buffer.h"
+#include "framework/vk/descriptors.h"
+#include "framework/vk/rt_pipeline.h"
+#include "framework/vk/sbt.h"
+
+namespace ser {
+
+class Device;
+class SceneAccel;
+
+// What ray generation does between tracing and shading.
+enum class ActivityMode {
+  Plain,          // traceRayEXT: no hit object, no reorder (the benchmark's baseline; needs no SER)
+  HitObject,      // hitObjectTraceRay, reorderThread(h), execute
+  HitObjectHint,  // ... reorderThread(h, material, kActivityHintBits): the coherence hint per material
+  HintOnly,       // ... reorderThread(material, kActivityHintBits): the hint alone, without the hit object
+};
+const char* activityModeName(ActivityMode m);  // "plain", "hit_object", "hit_object_hint", "hint_only"
+bool activityModeUsesSer(ActivityMode m);
+
+// Mirrors of shaders/ser_activity.glsl.
+inline constexpr uint32_t kActivityGridSide = 16;
+inline constexpr uint32_t kActivityInstances = kActivityGridSide * kActivityGridSide;
+inline constexpr uint32_t kActivityMaterials = 8;
+inline constexpr uint32_t kActivityMissKey = kActivityMaterials;
+inline constexpr uint32_t kActivityWords = 12;  // per invocation, when recording
+inline constexpr uint32_t kActivityHintBits = 4;  // keys 0..8 fit
+static_assert(kActivityMissKey < (1u << kActivityHintBits));
+
+// Words of one invocation's activity record: side s (0 before, 1 after the reorder) at s * 5 + field.
+enum ActivityWord : uint32_t { kActKey = 0, kActSubgroup = 1, kActLane = 2, kActLanes = 3, kActDistinct = 4,
+                               kActAfter = 5, kActExecutedKey = 10, kActDone = 11 };
+
+// The CPU mirror of ser_activity.glsl.
+uint32_t activityHash(uint32_t v);
+uint32_t activityMaterial(uint32_t instance);
+// The key ray i carries: its target instance's material, or kActivityMissKey for a miss ray.
+uint32_t activityExpectedKey(uint32_t ray);
+// The scene (geometry and instances; rays are made in the shader from the launch index).
+const Scene& activityScene();
+
+struct ActivityShader {
+  VkShaderStageFlagBits stage;
+  std::string file;
+  Substitutions subs;
+};
+// Every module of the pipeline: raygen, miss, then one closest-hit per material. Compiles without a device.
+std::vector<ActivityShader> activityShaders(Dialect dialect, ActivityMode mode, bool record);
+
+// The pipeline with its SBT and descriptor set over a scene's TLAS and output buffers for `maxRays` rays.
+// `results` DeviceLocal keeps the per-ray result writes off the host bus (the benchmark); then results()
+// cannot be read.
+class ActivityPipeline {
+ public:
+  ActivityPipeline(Device& device, VkAccelerationStructureKHR tlas, Dialect dialect, ActivityMode mode,
+                   bool record, uint32_t maxRays, MemoryKind results = MemoryKind::HostVisible);
+  // Binds and records vkCmdTraceRaysKHR over `rays` invocations (rays <= maxRays).
+  void record(VkCommandBuffer cmd, uint32_t rays) const;
+  const Buffer& results() const { return results_; }
+  const Buffer& activity() const { return activity_; }
+
+ private:
+  Buffer results_, activity_;
+  std::shared_ptr<const DescriptorLayout> layout_;
+  std::unique_ptr<RtPipeline> pipeline_;
+  std::unique_ptr<DescriptorSet> set_;
+  std::unique_ptr<Sbt> sbt_;
+};
+
+// Coherence figures of one side of the reorder.
+struct SideFigures {
+  uint32_t subgroups = 0;       // distinct subgroups seen
+  double meanDistinct = 0;      // mean number of distinct keys per subgroup: lower is more coherent
+  double meanLanes = 0;         // mean active lanes per subgroup
+};
+struct CoherenceFigures {
+  SideFigures before, after;
+  double moved = 0;  // fraction of invocations whose (subgroup, lane) changed across the reorder
+  // Functional errors (a lost or duplicated invocation, a key or shader changed, a subgroup count that
+  // disagrees with the lanes' keys): each one a sentence; empty when everything held.
+  std::vector<std::string> errors;
+  // after.meanDistinct / before.meanDistinct - 1 (negative: more coherent after the reorder).
+  double change() const { return before.meanDistinct > 0 ? after.meanDistinct / before.meanDistinct - 1 : 0; }
+  std::string describe() const;
+};
+// From `rays` activity records (kActivityWords each). Pure arithmetic: unit-tested without a device.
+CoherenceFigures coherence(const std::vector<uint32_t>& words, uint32_t rays);
+
+// A measurable improvement: at least 10% fewer distinct keys per subgroup after the reorder. Random
+// keys over 9 shaders leave a subgroup of 8 lanes about 5.5 distinct keys and one of 32 about 8.8;
+// a reorder that groups by shader should come close to 1-2.
+inline constexpr double kActivityMinImprovement = 0.10;
+
+}  // namespace ser
