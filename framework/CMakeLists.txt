@@ -41,3 +41,4 @@ if(SER_FRAMEWORK_TESTS)
   gtest_discover_tests(framework_tests TEST_PREFIX "framework/" DISCOVERY_MODE PRE_TEST
     PROPERTIES ENVIRONMENT "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json")
 endif()
+add_subdirectory(mutation)

@@ -23,6 +23,7 @@ namespace {
 
 std::mutex gMutex;
 ShaderCacheStats gStats;
+SpirvHook gHook;  // mutation testing only (compiler.h)
 
 EShLanguage language(VkShaderStageFlagBits stage) {
   switch (stage) {
@@ -186,14 +187,17 @@ std::vector<uint32_t> compileGlsl(std::string_view source, VkShaderStageFlagBits
   if (!path.empty() && readCache(path, spirv)) {
     std::lock_guard lock(gMutex);
     ++gStats.hits;
-    return spirv;
+  } else {
+    spirv = compileUncached(source, stage, name);
+    if (!path.empty()) writeCache(path, spirv);  // only modules that passed spirv-val are cached
+    std::lock_guard lock(gMutex);
+    ++gStats.misses;
   }
-  spirv = compileUncached(source, stage, name);
-  if (!path.empty()) writeCache(path, spirv);  // only modules that passed spirv-val are cached
-  std::lock_guard lock(gMutex);
-  ++gStats.misses;
+  if (gHook) gHook(name, spirv);  // after the cache: a mutant is never written to it
   return spirv;
 }
+
+void setSpirvHook(SpirvHook hook) { gHook = std::move(hook); }
 
 ShaderCacheStats shaderCacheStats() {
   std::lock_guard lock(gMutex);

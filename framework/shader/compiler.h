@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -19,6 +20,12 @@ struct ShaderError : std::runtime_error {
 
 // `name` identifies the shader in messages. #include "file" resolves against shaders/ (embedded).
 std::vector<uint32_t> compileGlsl(std::string_view source, VkShaderStageFlagBits stage, std::string_view name);
+
+// Mutation testing (framework/mutation/): when set, compileGlsl hands every module it returns to the hook,
+// which may rewrite it (one fault, as a driver bug would behave). The disk cache only ever holds glslang's
+// own output: the hook runs after the cache is read or written. Set it while no compilation runs.
+using SpirvHook = std::function<void(std::string_view name, std::vector<uint32_t>& spirv)>;
+void setSpirvHook(SpirvHook hook);
 
 // Runs spirv-val (Vulkan 1.2 environment, scalar block layout) and throws ShaderError with its message.
 void validateSpirv(const std::vector<uint32_t>& spirv, std::string_view name);
