@@ -21,7 +21,7 @@ namespace {
 
 constexpr Dialect kDialects[] = {Dialect::Ext, Dialect::Nv};
 constexpr Construct kConstructs[] = {Construct::Trace, Construct::RecordMiss, Construct::RecordEmpty,
-                                     Construct::RecordHit, Construct::RecordHitWithIndex};
+                                     Construct::RecordHit, Construct::RecordHitWithIndex, Construct::TraceSetSbtIndex};
 constexpr Stage kStages[] = {Stage::Raygen, Stage::ClosestHit, Stage::Miss};
 
 // Reference outcomes (the committed expected/<scene>.jsonl) and record-hit inputs of a scene, read once at
@@ -80,6 +80,14 @@ Result runGetters(Session& session, const ProbeKey& key, const SceneData& d, con
   return r;
 }
 
+// Setting the SBT record index changes only which record the object names: the getters of that record and
+// the execution (the rest is the trace family's).
+bool setSbtIndexChecks(const Getter& g) {
+  const std::string n = g.name;
+  return n == "shader_binding_table_record_index" || n == "shader_record_buffer_handle" || n == "execute" ||
+         n == "is_hit";
+}
+
 std::vector<Case> hitObjectFamily() {
   std::vector<Case> cases;
   for (Dialect dialect : kDialects)
@@ -93,6 +101,7 @@ std::vector<Case> hitObjectFamily() {
             kinds |= kindBit(certainKind(key, d->scene->rays[i], (*d->rays)[i].outcome, d->inputs.at(construct)[i]));
           for (const Getter& g : hitObjectGetters()) {
             if ((g.extOnly && dialect != Dialect::Ext) || !(g.kinds & kinds)) continue;
+            if (construct == Construct::TraceSetSbtIndex && !setSbtIndexChecks(g)) continue;
             const std::string name = std::string("ser.") + dialectName(dialect) + "." + constructName(construct) +
                                      "." + g.name + "." + stageName(stage) + "." + d->scene->name;
             const SceneData* data = d.get();
@@ -125,7 +134,8 @@ std::vector<Case> reorderHitObjectFamily() {
   for (Dialect dialect : kDialects)
     for (ProbeReorder r : {ProbeReorder::Thread, ProbeReorder::ThreadHint, ProbeReorder::ReorderExecute,
                            ProbeReorder::ReorderExecuteHint, ProbeReorder::TraceReorderExecute,
-                           ProbeReorder::TraceReorderExecuteHint}) {
+                           ProbeReorder::TraceReorderExecuteHint, ProbeReorder::ExecuteThenReorder,
+                           ProbeReorder::Repeated}) {
       if (!probeReorderExists(dialect, r)) continue;
       const ProbeKey key{dialect, Construct::Trace, Stage::Raygen, r};
       const FeatureSet features = base | FeatureSet{dialectFeature(dialect)};

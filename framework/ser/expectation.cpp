@@ -46,7 +46,9 @@ HitRecord identityOf(const HitObjectRecord& g) {
 
 std::vector<HitInput> recordHitInputs(const Scene& scene, const std::vector<ExpectedRay>& rays, Construct construct) {
   std::vector<HitInput> inputs(std::max<size_t>(scene.rays.size(), 1));
-  if (construct != Construct::RecordHit && construct != Construct::RecordHitWithIndex) return inputs;
+  if (construct != Construct::RecordHit && construct != Construct::RecordHitWithIndex &&
+      construct != Construct::TraceSetSbtIndex)
+    return inputs;
   for (size_t i = 0; i < scene.rays.size(); ++i) {
     const RayOutcome& o = rays.at(i).outcome;
     if (o.ambiguous() || !o.acceptable[0].hit) continue;
@@ -57,7 +59,7 @@ std::vector<HitInput> recordHitInputs(const Scene& scene, const std::vector<Expe
     in.geometryIndex = static_cast<int32_t>(h.geometryIndex);
     in.hitKind = h.hitKind;
     in.sbtRecordIndex = h.sbtRecordIndex;
-    if (construct == Construct::RecordHitWithIndex) {
+    if (construct == Construct::RecordHitWithIndex || construct == Construct::TraceSetSbtIndex) {
       const uint32_t n = static_cast<uint32_t>(scene.hitGroups.size());
       const uint32_t other = (h.sbtRecordIndex + 1) % n;
       if (scene.hitGroups[other].intersection == scene.hitGroups[h.sbtRecordIndex].intersection)
@@ -96,7 +98,8 @@ RayExpectation expectationFor(const ProbeKey& key, const Scene& scene, size_t i,
       e.expected.t = input.t;
       return e;
     }
-    case Construct::Trace: break;
+    case Construct::Trace:
+    case Construct::TraceSetSbtIndex: break;
   }
   // Trace: the outcome the implementation chose, if it is an acceptable one, else the primary outcome.
   const HitRecord identity = identityOf(got);
@@ -111,6 +114,9 @@ RayExpectation expectationFor(const ProbeKey& key, const Scene& scene, size_t i,
     e.kind = ObjectKind::Miss;
     e.tMax = ray.tMax;
   }
+  // A set SBT record index is what the getter returns and the record that executes.
+  if (key.construct == Construct::TraceSetSbtIndex && input.valid && e.kind == ObjectKind::Hit)
+    e.expected.sbtRecordIndex = input.sbtRecordIndex;
   return e;
 }
 
@@ -125,6 +131,7 @@ ObjectKind certainKind(const ProbeKey& key, const Ray& ray, const RayOutcome& ou
     case Construct::RecordHit:
     case Construct::RecordHitWithIndex: return input.valid ? ObjectKind::Hit : ObjectKind::Empty;
     case Construct::Trace:
+    case Construct::TraceSetSbtIndex:
       if (allHits(outcome)) return ObjectKind::Hit;
       if (allMisses(outcome)) return ObjectKind::Miss;
       return ObjectKind::Unknown;

@@ -20,6 +20,7 @@ const char* constructName(Construct c) {
     case Construct::RecordEmpty: return "record_empty";
     case Construct::RecordHit: return "record_hit";
     case Construct::RecordHitWithIndex: return "record_hit_with_index";
+    case Construct::TraceSetSbtIndex: return "set_sbt_record_index";
   }
   return "?";
 }
@@ -36,6 +37,8 @@ const char* stageName(Stage s) {
 bool constructExists(Dialect d, Construct c) {
   // hitObjectRecordHitNV and hitObjectRecordHitWithIndexNV have no EXT form (the EXT records hits from
   // ray queries instead).
+  // hitObjectSetShaderBindingTableRecordIndex is EXT only.
+  if (c == Construct::TraceSetSbtIndex) return d == Dialect::Ext;
   return d == Dialect::Nv || (c != Construct::RecordHit && c != Construct::RecordHitWithIndex);
 }
 
@@ -50,13 +53,16 @@ const char* probeReorderName(ProbeReorder r) {
     case ProbeReorder::ReorderExecuteHint: return "reorder_execute_hint";
     case ProbeReorder::TraceReorderExecute: return "trace_reorder_execute";
     case ProbeReorder::TraceReorderExecuteHint: return "trace_reorder_execute_hint";
+    case ProbeReorder::ExecuteThenReorder: return "execute_then_reorder";
+    case ProbeReorder::Repeated: return "repeated";
   }
   return "?";
 }
 
 bool probeReorderExists(Dialect d, ProbeReorder r) {
   // The fused forms are EXT only.
-  return d == Dialect::Ext || r == ProbeReorder::None || r == ProbeReorder::Thread || r == ProbeReorder::ThreadHint;
+  return d == Dialect::Ext || r == ProbeReorder::None || r == ProbeReorder::Thread || r == ProbeReorder::ThreadHint ||
+         r == ProbeReorder::ExecuteThenReorder || r == ProbeReorder::Repeated;
 }
 
 bool probeReorderHasHint(ProbeReorder r) {
@@ -93,6 +99,11 @@ std::string constructCode(Construct c) {
     case Construct::Trace:
       return "hoTraceRay(h, tlas, r.flags, r.cullMask, r.sbtOffset, r.sbtStride, r.missIndex, r.origin, r.tMin, "
              "r.direction, r.tMax, 3);";
+    case Construct::TraceSetSbtIndex:
+      // hitInputs[i] holds another record of the same intersection type for certain hits (see
+      // recordHitInputs); executing must then run that record's shader.
+      return "hoTraceRay(h, tlas, r.flags, r.cullMask, r.sbtOffset, r.sbtStride, r.missIndex, r.origin, r.tMin, "
+             "r.direction, r.tMax, 3);\n  if (hit.valid != 0u) hoSetSbtRecordIndex(h, hit.sbtRecordIndex);";
     case Construct::RecordMiss:
       return "hoRecordMiss(h, r.flags, r.missIndex & 0xFFFFu, r.origin, r.tMin, r.direction, r.tMax);";
     case Construct::RecordEmpty: return "hoRecordEmpty(h);";
@@ -133,6 +144,15 @@ void reorderCode(ProbeReorder r, std::string& construct, std::string& reorder, s
     case ProbeReorder::None: break;
     case ProbeReorder::Thread: reorder = "reorderThread(h);"; break;
     case ProbeReorder::ThreadHint: reorder = "reorderThread(h, hintFor(i, h), reorderBits);"; break;
+    // The object must outlive its own execution and a reorder after it.
+    case ProbeReorder::ExecuteThenReorder:
+      reorder = "hoExecute(h, 2);\n  reorderThread(h);";
+      execute = "";
+      break;
+    case ProbeReorder::Repeated:
+      reorder = "reorderThread(h);\n  reorderThread(h, hintFor(i, h), reorderBits);\n"
+                "  reorderThread(hintFor(i, h), reorderBits);";
+      break;
     case ProbeReorder::ReorderExecute: execute = "hoReorderExecute(h, 2);"; break;
     case ProbeReorder::ReorderExecuteHint: execute = "hoReorderExecute(h, hintFor(i, h), reorderBits, 2);"; break;
     // The fused trace traces, reorders and executes at once; the getters are read from h afterwards.

@@ -19,14 +19,21 @@ class Session;
 
 enum class Dialect { Ext, Nv };
 // How the hit object is made.
-enum class Construct { Trace, RecordMiss, RecordEmpty, RecordHit, RecordHitWithIndex };
+enum class Construct {
+  Trace,
+  RecordMiss,
+  RecordEmpty,
+  RecordHit,           // NV
+  RecordHitWithIndex,  // NV
+  TraceSetSbtIndex,    // EXT: trace, then hitObjectSetShaderBindingTableRecordIndexEXT to another record
+};
 // The stage that makes and uses it.
 enum class Stage { Raygen, ClosestHit, Miss };
 
 const char* dialectName(Dialect d);      // "ext", "nv"
 const char* constructName(Construct c);  // "trace", "record_miss", ...
 const char* stageName(Stage s);          // "raygen", "closest_hit", "miss"
-bool constructExists(Dialect d, Construct c);  // record-hit forms are NV only
+bool constructExists(Dialect d, Construct c);  // record-hit forms are NV only, set-SBT-index EXT only
 Feature dialectFeature(Dialect d);
 
 // A reorder between making the hit object and using it (ray generation only), or a fused form.
@@ -38,6 +45,8 @@ enum class ProbeReorder {
   ReorderExecuteHint,       // hitObjectReorderExecuteEXT(h, hint, bits, payload) (EXT)
   TraceReorderExecute,      // hitObjectTraceReorderExecuteEXT(h, ..., payload) instead of trace + execute (EXT)
   TraceReorderExecuteHint,  // ... with hint and bits (EXT)
+  ExecuteThenReorder,       // execute first, then reorderThread(h), then read the getters
+  Repeated,                 // reorderThread(h), reorderThread(h, hint, bits), reorderThread(hint, bits), execute
 };
 const char* probeReorderName(ProbeReorder r);  // "thread", "thread_hint", "reorder_execute", ...
 bool probeReorderExists(Dialect d, ProbeReorder r);

@@ -20,14 +20,15 @@ std::vector<ProbeKey> allKeys() {
   std::vector<ProbeKey> keys;
   for (Dialect d : {Dialect::Ext, Dialect::Nv})
     for (Construct c : {Construct::Trace, Construct::RecordMiss, Construct::RecordEmpty, Construct::RecordHit,
-                        Construct::RecordHitWithIndex})
+                        Construct::RecordHitWithIndex, Construct::TraceSetSbtIndex})
       for (Stage s : {Stage::Raygen, Stage::ClosestHit, Stage::Miss})
         if (constructExists(d, c)) keys.push_back({d, c, s});
   // Reorders and the fused forms: ray generation only, on traced objects.
   for (Dialect d : {Dialect::Ext, Dialect::Nv})
     for (ProbeReorder r : {ProbeReorder::Thread, ProbeReorder::ThreadHint, ProbeReorder::ReorderExecute,
                            ProbeReorder::ReorderExecuteHint, ProbeReorder::TraceReorderExecute,
-                           ProbeReorder::TraceReorderExecuteHint})
+                           ProbeReorder::TraceReorderExecuteHint, ProbeReorder::ExecuteThenReorder,
+                           ProbeReorder::Repeated})
       if (probeReorderExists(d, r)) keys.push_back({d, Construct::Trace, Stage::Raygen, r});
   return keys;
 }
