@@ -15,13 +15,15 @@
 #include "framework/scene/library.h"
 #include "framework/ser/getters.h"
 #include "framework/ser/probe.h"
+#include "framework/vk/device_info.h"
 
 namespace ser {
 namespace {
 
 constexpr Dialect kDialects[] = {Dialect::Ext, Dialect::Nv};
 constexpr Construct kConstructs[] = {Construct::Trace, Construct::RecordMiss, Construct::RecordEmpty,
-                                     Construct::RecordHit, Construct::RecordHitWithIndex, Construct::TraceSetSbtIndex};
+                                     Construct::RecordHit, Construct::RecordHitWithIndex, Construct::TraceSetSbtIndex,
+                                     Construct::FromQuery, Construct::FromQueryHitKind};
 constexpr Stage kStages[] = {Stage::Raygen, Stage::ClosestHit, Stage::Miss};
 
 // Reference outcomes (the committed expected/<scene>.jsonl) and record-hit inputs of a scene, read once at
@@ -88,6 +90,26 @@ bool setSbtIndexChecks(const Getter& g) {
          n == "is_hit";
 }
 
+// The hitKind overload of record-from-query came with spec version 2 of the EXT.
+std::function<std::optional<std::string>(const DeviceInfo&)> fromQuerySupport(Construct c) {
+  if (c != Construct::FromQueryHitKind) return nullptr;
+  return [](const DeviceInfo& info) -> std::optional<std::string> {
+    if (info.serExt && info.serExt->specVersion >= 2) return std::nullopt;
+    return "hitObjectRecordFromQueryEXT with hitKind needs VK_EXT_ray_tracing_invocation_reorder spec version 2";
+  };
+}
+
+// Where a ray query that confirms every triangle candidate commits what traceRayEXT commits: triangles
+// only, and no any-hit program that ignores or terminates.
+bool queryMatchesTrace(const Scene& s) {
+  for (const Blas& b : s.blases)
+    for (const Geometry& g : b.geometries)
+      if (!g.isTriangles()) return false;
+  for (const HitGroup& h : s.hitGroups)
+    if (h.anyHit == AnyHit::Ignore || h.anyHit == AnyHit::Terminate) return false;
+  return true;
+}
+
 std::vector<Case> hitObjectFamily() {
   std::vector<Case> cases;
   for (Dialect dialect : kDialects)
@@ -96,6 +118,8 @@ std::vector<Case> hitObjectFamily() {
       for (Stage stage : kStages) {
         const ProbeKey key{dialect, construct, stage};
         for (const auto& d : sceneData()) {
+          // Record-from-query: ray generation, and scenes where a query commits what a trace would.
+          if (isFromQuery(construct) && (stage != Stage::Raygen || !queryMatchesTrace(*d->scene))) continue;
           unsigned kinds = 0;  // object kinds some ray of the scene certainly produces here
           for (size_t i = 0; i < d->scene->rays.size(); ++i)
             kinds |= kindBit(certainKind(key, d->scene->rays[i], (*d->rays)[i].outcome, d->inputs.at(construct)[i]));
@@ -105,7 +129,7 @@ std::vector<Case> hitObjectFamily() {
             const std::string name = std::string("ser.") + dialectName(dialect) + "." + constructName(construct) +
                                      "." + g.name + "." + stageName(stage) + "." + d->scene->name;
             const SceneData* data = d.get();
-            cases.push_back({name, {Feature::RayTracingPipeline, dialectFeature(dialect)}, nullptr,
+            cases.push_back({name, probeFeatures(dialect, construct), fromQuerySupport(construct),
                              [key, data, &g](Session& s) { return runGetters(s, key, *data, {&g}); }});
           }
         }

@@ -13,6 +13,7 @@
 #include "ray_input.glsl"
 #include "capture.glsl"
 #if PROBE_HERE
+${PROBE_EXTENSIONS}
 #include "ser_dialect.glsl"
 #endif
 

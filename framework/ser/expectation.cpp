@@ -46,6 +46,17 @@ HitRecord identityOf(const HitObjectRecord& g) {
 
 std::vector<HitInput> recordHitInputs(const Scene& scene, const std::vector<ExpectedRay>& rays, Construct construct) {
   std::vector<HitInput> inputs(std::max<size_t>(scene.rays.size(), 1));
+  if (isFromQuery(construct)) {
+    // The record index passed to record-from-query: the hit's own for a certain hit, else the miss index
+    // (what a miss from the query records).
+    for (size_t i = 0; i < scene.rays.size(); ++i) {
+      const RayOutcome& o = rays.at(i).outcome;
+      inputs[i].valid = 1;
+      inputs[i].sbtRecordIndex = !o.ambiguous() && o.acceptable[0].hit ? o.acceptable[0].sbtRecordIndex
+                                                                        : scene.rays[i].missIndex & 0xFFFF;
+    }
+    return inputs;
+  }
   if (construct != Construct::RecordHit && construct != Construct::RecordHitWithIndex &&
       construct != Construct::TraceSetSbtIndex)
     return inputs;
@@ -99,7 +110,9 @@ RayExpectation expectationFor(const ProbeKey& key, const Scene& scene, size_t i,
       return e;
     }
     case Construct::Trace:
-    case Construct::TraceSetSbtIndex: break;
+    case Construct::TraceSetSbtIndex:
+    case Construct::FromQuery:
+    case Construct::FromQueryHitKind: break;
   }
   // Trace: the outcome the implementation chose, if it is an acceptable one, else the primary outcome.
   const HitRecord identity = identityOf(got);
@@ -117,6 +130,11 @@ RayExpectation expectationFor(const ProbeKey& key, const Scene& scene, size_t i,
   // A set SBT record index is what the getter returns and the record that executes.
   if (key.construct == Construct::TraceSetSbtIndex && input.valid && e.kind == ObjectKind::Hit)
     e.expected.sbtRecordIndex = input.sbtRecordIndex;
+  // Record-from-query encodes the index it is given, for a hit and for a miss alike.
+  if (isFromQuery(key.construct)) {
+    e.expected.sbtRecordIndex = input.sbtRecordIndex;
+    e.expected.missIndex = input.sbtRecordIndex;
+  }
   return e;
 }
 
@@ -132,6 +150,8 @@ ObjectKind certainKind(const ProbeKey& key, const Ray& ray, const RayOutcome& ou
     case Construct::RecordHitWithIndex: return input.valid ? ObjectKind::Hit : ObjectKind::Empty;
     case Construct::Trace:
     case Construct::TraceSetSbtIndex:
+    case Construct::FromQuery:
+    case Construct::FromQueryHitKind:
       if (allHits(outcome)) return ObjectKind::Hit;
       if (allMisses(outcome)) return ObjectKind::Miss;
       return ObjectKind::Unknown;

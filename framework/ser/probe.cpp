@@ -21,6 +21,8 @@ const char* constructName(Construct c) {
     case Construct::RecordHit: return "record_hit";
     case Construct::RecordHitWithIndex: return "record_hit_with_index";
     case Construct::TraceSetSbtIndex: return "set_sbt_record_index";
+    case Construct::FromQuery: return "record_from_query";
+    case Construct::FromQueryHitKind: return "record_from_query_hit_kind";
   }
   return "?";
 }
@@ -38,11 +40,19 @@ bool constructExists(Dialect d, Construct c) {
   // hitObjectRecordHitNV and hitObjectRecordHitWithIndexNV have no EXT form (the EXT records hits from
   // ray queries instead).
   // hitObjectSetShaderBindingTableRecordIndex is EXT only.
-  if (c == Construct::TraceSetSbtIndex) return d == Dialect::Ext;
+  if (c == Construct::TraceSetSbtIndex || isFromQuery(c)) return d == Dialect::Ext;
   return d == Dialect::Nv || (c != Construct::RecordHit && c != Construct::RecordHitWithIndex);
 }
 
 Feature dialectFeature(Dialect d) { return d == Dialect::Ext ? Feature::SerExt : Feature::SerNv; }
+
+bool isFromQuery(Construct c) { return c == Construct::FromQuery || c == Construct::FromQueryHitKind; }
+
+FeatureSet probeFeatures(Dialect d, Construct c) {
+  FeatureSet f{Feature::RayTracingPipeline, dialectFeature(d)};
+  if (isFromQuery(c)) f.add(Feature::RayQuery);
+  return f;
+}
 
 const char* probeReorderName(ProbeReorder r) {
   switch (r) {
@@ -104,6 +114,20 @@ std::string constructCode(Construct c) {
       // recordHitInputs); executing must then run that record's shader.
       return "hoTraceRay(h, tlas, r.flags, r.cullMask, r.sbtOffset, r.sbtStride, r.missIndex, r.origin, r.tMin, "
              "r.direction, r.tMax, 3);\n  if (hit.valid != 0u) hoSetSbtRecordIndex(h, hit.sbtRecordIndex);";
+    case Construct::FromQuery:
+    case Construct::FromQueryHitKind: {
+      // Every triangle candidate is confirmed, which is what a trace with accepting (or no) any-hit
+      // shaders commits; the family only uses scenes where that holds. The SBT record index is passed in
+      // (hitInputs[i]); the hitKind overload's 0x12 must be ignored for triangles (kind from the query).
+      const std::string record = c == Construct::FromQuery ? "hoRecordFromQuery(h, q, hit.sbtRecordIndex, 0);"
+                                                           : "hoRecordFromQuery(h, q, hit.sbtRecordIndex, 0, 0x12u);";
+      return "rayQueryEXT q;\n"
+             "  rayQueryInitializeEXT(q, tlas, r.flags, r.cullMask, r.origin, r.tMin, r.direction, r.tMax);\n"
+             "  while (rayQueryProceedEXT(q))\n"
+             "    if (rayQueryGetIntersectionTypeEXT(q, false) == gl_RayQueryCandidateIntersectionTriangleEXT)\n"
+             "      rayQueryConfirmIntersectionEXT(q);\n"
+             "  " + record;
+    }
     case Construct::RecordMiss:
       return "hoRecordMiss(h, r.flags, r.missIndex & 0xFFFFu, r.origin, r.tMin, r.direction, r.tMax);";
     case Construct::RecordEmpty: return "hoRecordEmpty(h);";
@@ -173,6 +197,7 @@ std::vector<ProbeShader> probeShaders(const ProbeKey& key) {
   Substitutions common = {{"DIALECT", key.dialect == Dialect::Ext ? "EXT" : "NV"},
                           {"CONSTRUCT", construct},
                           {"REORDER", reorder},
+                          {"PROBE_EXTENSIONS", isFromQuery(key.construct) ? "#extension GL_EXT_ray_query : require" : ""},
                           {"EXECUTE", execute}};
   auto with = [&](const char* point, bool on) {
     Substitutions s = common;
@@ -230,7 +255,7 @@ const ProbeResult& runProbe(Session& session, const ProbeKey& key, const Scene& 
   const std::string id = "probe.result." + key.name() + "." + scene.name + "." + probeHintName(hint) + "." +
                          std::to_string(bits);
   return session.shared<ProbeResult>(id, [&] {
-    Device& device = session.device({Feature::RayTracingPipeline, dialectFeature(key.dialect)});
+    Device& device = session.device(probeFeatures(key.dialect, key.construct));
     SceneAccel accel(device, scene);
     constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
     const size_t n = std::max<size_t>(scene.rays.size(), 1);

@@ -26,7 +26,10 @@ enum class Construct {
   RecordHit,           // NV
   RecordHitWithIndex,  // NV
   TraceSetSbtIndex,    // EXT: trace, then hitObjectSetShaderBindingTableRecordIndexEXT to another record
+  FromQuery,           // EXT: hitObjectRecordFromQueryEXT(h, rayQuery, sbtRecordIndex, attributeLocation)
+  FromQueryHitKind,    // EXT spec version 2: the overload with a hitKind (ignored for triangles)
 };
+bool isFromQuery(Construct c);
 // The stage that makes and uses it.
 enum class Stage { Raygen, ClosestHit, Miss };
 
@@ -35,6 +38,8 @@ const char* constructName(Construct c);  // "trace", "record_miss", ...
 const char* stageName(Stage s);          // "raygen", "closest_hit", "miss"
 bool constructExists(Dialect d, Construct c);  // record-hit forms are NV only, set-SBT-index EXT only
 Feature dialectFeature(Dialect d);
+// What a probe's device needs: ray tracing pipelines, the dialect's SER, and ray queries for record-from-query.
+FeatureSet probeFeatures(Dialect d, Construct c);
 
 // A reorder between making the hit object and using it (ray generation only), or a fused form.
 enum class ProbeReorder {

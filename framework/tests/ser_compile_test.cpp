@@ -20,7 +20,8 @@ std::vector<ProbeKey> allKeys() {
   std::vector<ProbeKey> keys;
   for (Dialect d : {Dialect::Ext, Dialect::Nv})
     for (Construct c : {Construct::Trace, Construct::RecordMiss, Construct::RecordEmpty, Construct::RecordHit,
-                        Construct::RecordHitWithIndex, Construct::TraceSetSbtIndex})
+                        Construct::RecordHitWithIndex, Construct::TraceSetSbtIndex, Construct::FromQuery,
+                        Construct::FromQueryHitKind})
       for (Stage s : {Stage::Raygen, Stage::ClosestHit, Stage::Miss})
         if (constructExists(d, c)) keys.push_back({d, c, s});
   // Reorders and the fused forms: ray generation only, on traced objects.
