@@ -131,6 +131,16 @@ std::vector<Case> hitObjectFamily() {
             const SceneData* data = d.get();
             cases.push_back({name, probeFeatures(dialect, construct), fromQuerySupport(construct),
                              [key, data, &g](Session& s) { return runGetters(s, key, *data, {&g}); }});
+            // Execute with a payload of another type and location than the trace's (ray generation, where
+            // no primary trace fixes the payload type): the executed shader must see and fill that one.
+            if (std::string(g.name) == "execute" && stage == Stage::Raygen && !isFromQuery(construct)) {
+              ProbeKey other = key;
+              other.otherPayload = true;
+              cases.push_back({std::string("ser.") + dialectName(dialect) + "." + constructName(construct) +
+                                   ".execute_other_payload_type." + stageName(stage) + "." + d->scene->name,
+                               probeFeatures(dialect, construct), nullptr,
+                               [other, data, &g](Session& s) { return runGetters(s, other, *data, {&g}); }});
+            }
           }
         }
       }

@@ -37,6 +37,8 @@ struct HitObjectRecord {
   mat4x3 objectToWorld;
   mat4x3 worldToObject;
   vec4 attributes;
+  uint payloadMarker;  // the execute payload's marker and tail after the execute
+  uint payloadTail;
 };
 
 // What record-hit encodes for a ray: the reference model's hit.
@@ -53,8 +55,22 @@ struct HitInput {
 };
 
 struct ProbePayload {
-  uint mode;  // PROBE: the shader receiving it runs the probe; CAPTURE: it records the execution
+  uint mode;    // PROBE: the shader receiving it runs the probe; CAPTURE: it records the execution
+  uint marker;  // written by the executed shader: 0xC0DE0000 | its record id
+  uint tail;    // written by the executed shader: 0x7A110000 | its record id
 };
+// A payload of another type and size, for executing with a payload unlike the trace's (same fields, other
+// offsets, so a driver that mixes the two up writes the wrong words).
+struct WidePayload {
+  uint mode;
+  vec4 filler;
+  uint marker;
+  uvec3 pad;
+  uint tail;
+};
+// The execute payload's type and location (framework/ser/probe.cpp: ProbeKey::otherPayload).
+#define ExecPayload ${EXEC_PAYLOAD}
+#define EXEC_LOCATION ${EXEC_LOCATION}
 const uint PROBE = 1u;
 const uint CAPTURE = 2u;
 
@@ -139,7 +155,7 @@ uint hintFor(uint i, HitObject h) {
 
 // Makes the hit object for ray i, optionally reorders, records its getters and executes it with a payload
 // that tells the executed shader to capture.
-layout(location = 2) rayPayloadEXT ProbePayload executePayload;
+layout(location = EXEC_LOCATION) rayPayloadEXT ExecPayload executePayload;
 layout(location = 3) rayPayloadEXT ProbePayload tracePayload;
 
 void probeRay(uint i) {
@@ -148,9 +164,14 @@ void probeRay(uint i) {
   HitObject h;
   hoRecordEmpty(h);
   executePayload.mode = CAPTURE;
+  executePayload.marker = 0u;
+  executePayload.tail = 0u;
   ${CONSTRUCT}
   ${REORDER}
   recordGetters(i, h);
   ${EXECUTE}
+  // What the executed shader left in the payload (nothing for an empty object).
+  probes[i].payloadMarker = executePayload.marker;
+  probes[i].payloadTail = executePayload.tail;
 }
 #endif  // PROBE_HERE

@@ -8,7 +8,7 @@
 #include "ser_probe.glsl"
 #include "capture_builtins.glsl"
 
-layout(location = 0) rayPayloadInEXT ProbePayload payload;
+layout(location = 0) rayPayloadInEXT ExecPayload payload;
 layout(shaderRecordEXT, std430) buffer ShaderRecord { uint recordId; };
 
 void main() {
@@ -19,5 +19,7 @@ void main() {
 #endif
   } else {
     executions[i] = capturedMiss(recordId);
+    payload.marker = 0xC0DE0000u | recordId;
+    payload.tail = 0x7A110000u | recordId;
   }
 }

@@ -7,7 +7,7 @@
 #include "ser_probe.glsl"
 #include "capture_builtins.glsl"
 
-layout(location = 0) rayPayloadInEXT ProbePayload payload;
+layout(location = 0) rayPayloadInEXT ExecPayload payload;
 layout(shaderRecordEXT, std430) buffer ShaderRecord { uint recordId; };
 hitAttributeEXT vec2 attribs;
 
@@ -21,5 +21,7 @@ void main() {
 #endif
   } else {
     executions[i] = capturedHit(recordId, vec4(attribs, 0.0, 0.0));
+    payload.marker = 0xC0DE0000u | recordId;
+    payload.tail = 0x7A110000u | recordId;
   }
 }

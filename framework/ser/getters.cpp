@@ -57,7 +57,16 @@ void stateBit(const CheckInput& in, Expectations& e, uint32_t bit, ObjectKind ki
   e.equal(in.index, name, in.expect.kind == kind ? 1 : 0, (in.got.state & bit) ? 1 : 0);
 }
 
+// The execute payload goes in and comes out: the executed shader's words must be back in the caller's payload.
+void checkPayload(const CheckInput& in, Expectations& e) {
+  const bool ran = in.expect.kind == ObjectKind::Hit || in.expect.kind == ObjectKind::Miss;
+  const uint32_t record = expectedRecord(in.expect);
+  e.equalHex(in.index, "execute payload marker after the execute", ran ? (kPayloadMarker | record) : 0, in.got.payloadMarker);
+  e.equalHex(in.index, "execute payload tail after the execute", ran ? (kPayloadTail | record) : 0, in.got.payloadTail);
+}
+
 void checkExecute(const CheckInput& in, Expectations& e, ErrorStats& s) {
+  checkPayload(in, e);
   const CaptureRecord& x = in.executed;
   switch (in.expect.kind) {
     case ObjectKind::Empty:

@@ -97,6 +97,7 @@ const char* probeHintName(ProbeHint h) {
 std::string ProbeKey::name() const {
   std::string n = std::string(dialectName(dialect)) + "." + constructName(construct) + "." + stageName(stage);
   if (reorder != ProbeReorder::None) n += std::string(".") + probeReorderName(reorder);
+  if (otherPayload) n += ".other_payload";
   return n;
 }
 
@@ -163,29 +164,29 @@ void reorderCode(ProbeReorder r, std::string& construct, std::string& reorder, s
   const std::string traceArgs =
       "h, tlas, r.flags, r.cullMask, r.sbtOffset, r.sbtStride, r.missIndex, r.origin, r.tMin, r.direction, r.tMax";
   reorder = "";
-  execute = "hoExecute(h, 2);";
+  execute = "hoExecute(h, EXEC_LOCATION);";
   switch (r) {
     case ProbeReorder::None: break;
     case ProbeReorder::Thread: reorder = "reorderThread(h);"; break;
     case ProbeReorder::ThreadHint: reorder = "reorderThread(h, hintFor(i, h), reorderBits);"; break;
     // The object must outlive its own execution and a reorder after it.
     case ProbeReorder::ExecuteThenReorder:
-      reorder = "hoExecute(h, 2);\n  reorderThread(h);";
+      reorder = "hoExecute(h, EXEC_LOCATION);\n  reorderThread(h);";
       execute = "";
       break;
     case ProbeReorder::Repeated:
       reorder = "reorderThread(h);\n  reorderThread(h, hintFor(i, h), reorderBits);\n"
                 "  reorderThread(hintFor(i, h), reorderBits);";
       break;
-    case ProbeReorder::ReorderExecute: execute = "hoReorderExecute(h, 2);"; break;
-    case ProbeReorder::ReorderExecuteHint: execute = "hoReorderExecute(h, hintFor(i, h), reorderBits, 2);"; break;
+    case ProbeReorder::ReorderExecute: execute = "hoReorderExecute(h, EXEC_LOCATION);"; break;
+    case ProbeReorder::ReorderExecuteHint: execute = "hoReorderExecute(h, hintFor(i, h), reorderBits, EXEC_LOCATION);"; break;
     // The fused trace traces, reorders and executes at once; the getters are read from h afterwards.
     case ProbeReorder::TraceReorderExecute:
-      construct = "hoTraceReorderExecute(" + traceArgs + ", 2);";
+      construct = "hoTraceReorderExecute(" + traceArgs + ", EXEC_LOCATION);";
       execute = "";
       break;
     case ProbeReorder::TraceReorderExecuteHint:
-      construct = "hoTraceReorderExecute(" + traceArgs + ", hintFor(i, h), reorderBits, 2);";
+      construct = "hoTraceReorderExecute(" + traceArgs + ", hintFor(i, h), reorderBits, EXEC_LOCATION);";
       execute = "";
       break;
   }
@@ -197,6 +198,8 @@ std::vector<ProbeShader> probeShaders(const ProbeKey& key) {
   Substitutions common = {{"DIALECT", key.dialect == Dialect::Ext ? "EXT" : "NV"},
                           {"CONSTRUCT", construct},
                           {"REORDER", reorder},
+                          {"EXEC_PAYLOAD", key.otherPayload ? "WidePayload" : "ProbePayload"},
+                          {"EXEC_LOCATION", key.otherPayload ? "4" : "2"},
                           {"PROBE_EXTENSIONS", isFromQuery(key.construct) ? "#extension GL_EXT_ray_query : require" : ""},
                           {"EXECUTE", execute}};
   auto with = [&](const char* point, bool on) {

@@ -66,6 +66,7 @@ struct ProbeKey {
   Construct construct;
   Stage stage;
   ProbeReorder reorder = ProbeReorder::None;
+  bool otherPayload = false;  // execute with a payload of another type and location than the trace's
   std::string name() const;  // "nv.trace.raygen", "ext.trace.raygen.reorder_execute"
 };
 
@@ -90,8 +91,12 @@ struct HitObjectRecord {
   float objectToWorld[4][3];
   float worldToObject[4][3];
   float attributes[4];
+  uint32_t payloadMarker;  // left in the execute payload by the executed shader (kPayloadMarker | record)
+  uint32_t payloadTail;    // kPayloadTail | record
 };
-static_assert(sizeof(HitObjectRecord) == 208);
+static_assert(sizeof(HitObjectRecord) == 216);
+static_assert(offsetof(HitObjectRecord, payloadMarker) == 208);
+inline constexpr uint32_t kPayloadMarker = 0xC0DE0000, kPayloadTail = 0x7A110000;
 static_assert(offsetof(HitObjectRecord, tMin) == 40);
 static_assert(offsetof(HitObjectRecord, objectToWorld) == 96);
 static_assert(offsetof(HitObjectRecord, attributes) == 192);

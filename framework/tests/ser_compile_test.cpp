@@ -31,6 +31,9 @@ std::vector<ProbeKey> allKeys() {
                            ProbeReorder::TraceReorderExecuteHint, ProbeReorder::ExecuteThenReorder,
                            ProbeReorder::Repeated})
       if (probeReorderExists(d, r)) keys.push_back({d, Construct::Trace, Stage::Raygen, r});
+  // Execute with a payload of another type and location.
+  for (Dialect d : {Dialect::Ext, Dialect::Nv})
+    keys.push_back({d, Construct::Trace, Stage::Raygen, ProbeReorder::None, true});
   return keys;
 }
 

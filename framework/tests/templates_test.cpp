@@ -35,6 +35,8 @@ TEST(Templates, IncludesAreExpandedBeforeSubstitution) {
   // ser_probe.rgen's ${CONSTRUCT} point lives in the included ser_probe.glsl.
   const std::string text = instantiateFile("ser_probe.rgen", {{"DIALECT", "NV"}, {"CONSTRUCT", "/*made*/"},
                                                               {"REORDER", ""}, {"EXECUTE", ""},
+                                                              {"EXEC_PAYLOAD", "ProbePayload"}, {"EXEC_LOCATION", "2"},
+                                                              {"PROBE_EXTENSIONS", ""},
                                                               {"PROBE_IN_RAYGEN", "1"}});
   EXPECT_NE(text.find("/*made*/"), std::string::npos);
   EXPECT_EQ(text.find("#include \"ser_probe.glsl\""), std::string::npos);
