@@ -1,5 +1,7 @@
 #include "framework/scene/extreme_scenes.h"
 
+#include "framework/scene/builders.h"
+
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -12,22 +14,13 @@
 namespace ser {
 namespace {
 
-Geometry triangles(std::vector<glm::vec3> vertices, std::vector<uint32_t> indices, bool opaque = true) {
-  return Geometry{Triangles{std::move(vertices), std::move(indices)}, opaque};
-}
-
 // The square [x0, x0 + s] x [y0, y0 + s] at height z as two triangles sharing a diagonal, normal +z.
 Geometry square(float x0, float y0, float s, float z) {
   return triangles({{x0, y0, z}, {x0 + s, y0, z}, {x0, y0 + s, z}, {x0 + s, y0 + s, z}}, {0, 1, 2, 2, 1, 3});
 }
 
 Ray ray(glm::vec3 origin, glm::vec3 direction, float tMin = 0.0f, float tMax = 1e30f) {
-  Ray r;
-  r.origin = origin;
-  r.direction = direction;
-  r.tMin = tMin;
-  r.tMax = tMax;
-  return r;
+  return makeRay(origin, direction, tMin, tMax);
 }
 
 // n x n points over [lo, hi]^2, as (x, y), off-centre in their cells (0.37, 0.61) so that no point lies on

@@ -1,5 +1,6 @@
 #include "framework/scene/library.h"
 
+#include "framework/scene/builders.h"
 #include "framework/scene/extreme_scenes.h"
 
 #include <cmath>
@@ -11,10 +12,6 @@ namespace ser {
 
 namespace {
 
-Geometry triangles(std::vector<glm::vec3> vertices, std::vector<uint32_t> indices, bool opaque = true) {
-  return Geometry{Triangles{std::move(vertices), std::move(indices)}, opaque};
-}
-
 // The unit right triangle (0,0,z) (1,0,z) (0,1,z).
 Geometry rightTriangle(float z, bool opaque = true) { return triangles({{0, 0, z}, {1, 0, z}, {0, 1, z}}, {0, 1, 2}, opaque); }
 
@@ -23,13 +20,9 @@ Geometry quad(float z, bool opaque = true) {
   return triangles({{0, 0, z}, {1, 0, z}, {0, 1, z}, {1, 1, z}}, {0, 1, 2, 2, 1, 3}, opaque);
 }
 
+// The core scenes' rays stop at t = 1000 unless they say otherwise.
 Ray ray(glm::vec3 origin, glm::vec3 direction, float tMin = 0.0f, float tMax = 1000.0f) {
-  Ray r;
-  r.origin = origin;
-  r.direction = direction;
-  r.tMin = tMin;
-  r.tMax = tMax;
-  return r;
+  return makeRay(origin, direction, tMin, tMax);
 }
 
 // An n x n grid of rays going down (-z) from height `z` over [lo, hi]^2 (cell centres).
