@@ -169,7 +169,7 @@ std::vector<Case> reorderHitObjectFamily() {
     for (ProbeReorder r : {ProbeReorder::Thread, ProbeReorder::ThreadHint, ProbeReorder::ReorderExecute,
                            ProbeReorder::ReorderExecuteHint, ProbeReorder::TraceReorderExecute,
                            ProbeReorder::TraceReorderExecuteHint, ProbeReorder::ExecuteThenReorder,
-                           ProbeReorder::Repeated}) {
+                           ProbeReorder::Repeated, ProbeReorder::TwoObjects}) {
       if (!probeReorderExists(dialect, r)) continue;
       const ProbeKey key{dialect, Construct::Trace, Stage::Raygen, r};
       const FeatureSet features = base | FeatureSet{dialectFeature(dialect)};
@@ -186,6 +186,14 @@ std::vector<Case> reorderHitObjectFamily() {
           continue;
         }
         if (!coreScene(*d->scene)) continue;
+        if (r == ProbeReorder::TwoObjects) {
+          // Both objects at once: every getter of the traced one and the recorded miss beside it.
+          std::vector<const Getter*> both = all;
+          both.push_back(&secondHitObjectCheck());
+          cases.push_back({prefix + d->scene->name, features, nullptr,
+                           [key, data, both](Session& s) { return runGetters(s, key, *data, both); }});
+          continue;
+        }
         for (const Getter& g : hitObjectGetters()) {
           if (g.extOnly && dialect != Dialect::Ext) continue;
           cases.push_back({prefix + g.name + "." + d->scene->name, features, nullptr,

@@ -139,6 +139,14 @@ const std::vector<Getter>& hitObjectGetters() {
   return getters;
 }
 
+const Getter& secondHitObjectCheck() {
+  static const Getter check{"second_hit_object", kAllKinds, false, [](const CheckInput& in, Expectations& e, ErrorStats&) {
+    e.equalHex(in.index, "second hit object state (IsHit | IsMiss << 1 | IsEmpty << 2)", kStateMiss, in.got.secondState);
+    e.equal(in.index, "second hit object SBT record", in.ray.missIndex & 0xFFFF, in.got.secondSbtIndex);
+  }};
+  return check;
+}
+
 unsigned kindBit(ObjectKind k) {
   switch (k) {
     case ObjectKind::Hit: return kHitKind;

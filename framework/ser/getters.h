@@ -30,6 +30,8 @@ struct Getter {
 };
 
 const std::vector<Getter>& hitObjectGetters();
+// ProbeReorder::TwoObjects: the second object, a recorded miss, is still that miss after the reorder.
+const Getter& secondHitObjectCheck();
 unsigned kindBit(ObjectKind k);
 
 }  // namespace ser

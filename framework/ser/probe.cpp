@@ -65,6 +65,7 @@ const char* probeReorderName(ProbeReorder r) {
     case ProbeReorder::TraceReorderExecuteHint: return "trace_reorder_execute_hint";
     case ProbeReorder::ExecuteThenReorder: return "execute_then_reorder";
     case ProbeReorder::Repeated: return "repeated";
+    case ProbeReorder::TwoObjects: return "two_hit_objects";
   }
   return "?";
 }
@@ -72,7 +73,7 @@ const char* probeReorderName(ProbeReorder r) {
 bool probeReorderExists(Dialect d, ProbeReorder r) {
   // The fused forms are EXT only.
   return d == Dialect::Ext || r == ProbeReorder::None || r == ProbeReorder::Thread || r == ProbeReorder::ThreadHint ||
-         r == ProbeReorder::ExecuteThenReorder || r == ProbeReorder::Repeated;
+         r == ProbeReorder::ExecuteThenReorder || r == ProbeReorder::Repeated || r == ProbeReorder::TwoObjects;
 }
 
 bool probeReorderHasHint(ProbeReorder r) {
@@ -173,6 +174,14 @@ void reorderCode(ProbeReorder r, std::string& construct, std::string& reorder, s
     case ProbeReorder::ExecuteThenReorder:
       reorder = "hoExecute(h, EXEC_LOCATION);\n  reorderThread(h);";
       execute = "";
+      break;
+    // A second object, a miss recorded with the ray's miss index, must come through the reorder of the
+    // first unchanged (its state and SBT record are read after it, next to the first object's getters).
+    case ProbeReorder::TwoObjects:
+      reorder = "HitObject h2;\n  hoRecordMiss(h2, r.flags, r.missIndex & 0xFFFFu, r.origin, r.tMin, r.direction, r.tMax);\n"
+                "  reorderThread(h);";
+      execute = "probes[i].secondState = (hoIsHit(h2) ? 1u : 0u) | (hoIsMiss(h2) ? 2u : 0u) | (hoIsEmpty(h2) ? 4u : 0u);\n"
+                "  probes[i].secondSbtIndex = hoGetSbtRecordIndex(h2);\n  hoExecute(h, EXEC_LOCATION);";
       break;
     case ProbeReorder::Repeated:
       reorder = "reorderThread(h);\n  reorderThread(h, hintFor(i, h), reorderBits);\n"

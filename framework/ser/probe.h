@@ -52,6 +52,7 @@ enum class ProbeReorder {
   TraceReorderExecuteHint,  // ... with hint and bits (EXT)
   ExecuteThenReorder,       // execute first, then reorderThread(h), then read the getters
   Repeated,                 // reorderThread(h), reorderThread(h, hint, bits), reorderThread(hint, bits), execute
+  TwoObjects,               // a second hit object (a recorded miss) live across reorderThread(h)
 };
 const char* probeReorderName(ProbeReorder r);  // "thread", "thread_hint", "reorder_execute", ...
 bool probeReorderExists(Dialect d, ProbeReorder r);
@@ -93,8 +94,10 @@ struct HitObjectRecord {
   float attributes[4];
   uint32_t payloadMarker;  // left in the execute payload by the executed shader (kPayloadMarker | record)
   uint32_t payloadTail;    // kPayloadTail | record
+  uint32_t secondState;     // ProbeReorder::TwoObjects: the second object's kState* bits and SBT record
+  uint32_t secondSbtIndex;
 };
-static_assert(sizeof(HitObjectRecord) == 216);
+static_assert(sizeof(HitObjectRecord) == 224);
 static_assert(offsetof(HitObjectRecord, payloadMarker) == 208);
 inline constexpr uint32_t kPayloadMarker = 0xC0DE0000, kPayloadTail = 0x7A110000;
 static_assert(offsetof(HitObjectRecord, tMin) == 40);

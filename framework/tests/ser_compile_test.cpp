@@ -29,7 +29,7 @@ std::vector<ProbeKey> allKeys() {
     for (ProbeReorder r : {ProbeReorder::Thread, ProbeReorder::ThreadHint, ProbeReorder::ReorderExecute,
                            ProbeReorder::ReorderExecuteHint, ProbeReorder::TraceReorderExecute,
                            ProbeReorder::TraceReorderExecuteHint, ProbeReorder::ExecuteThenReorder,
-                           ProbeReorder::Repeated})
+                           ProbeReorder::Repeated, ProbeReorder::TwoObjects})
       if (probeReorderExists(d, r)) keys.push_back({d, Construct::Trace, Stage::Raygen, r});
   // Execute with a payload of another type and location.
   for (Dialect d : {Dialect::Ext, Dialect::Nv})
