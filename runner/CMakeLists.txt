@@ -31,3 +31,11 @@ if(SER_RUNNER_UNIT_TESTS)
   target_link_libraries(runner_tests PRIVATE ser_runner GTest::gtest_main)
   gtest_discover_tests(runner_tests TEST_PREFIX "runner/" DISCOVERY_MODE PRE_TEST)
 endif()
+
+# The committed driver baselines must stay readable (a malformed line is FILE:LINE and exit 5).
+file(GLOB SER_BASELINES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/baselines/*.fails)
+foreach(b IN LISTS SER_BASELINES)
+  get_filename_component(n ${b} NAME_WE)
+  add_test(NAME baselines/${n}_parses COMMAND ser-suite --fails ${b} --filter core.* --validation=off)
+  set_tests_properties(baselines/${n}_parses PROPERTIES ENVIRONMENT "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json")
+endforeach()
