@@ -259,7 +259,7 @@ Scene tRangeEdges() {
   return s;
 }
 
-// Instance values at the ends of their ranges: custom index 0xFFFFFF and 0x800000, masks 0x40, 0x80 and
+// Instance values at the ends of their ranges: custom index 0xFFFFFF and 0x800000, masks 0, 0x80 and
 // 0xFF, with cull masks 0, 0x7F, 0x80,
 // 0xFF and values with only bits above the low 8 set (ignored).
 Scene values() {
@@ -270,14 +270,14 @@ Scene values() {
   full.customIndex = 0xFFFFFF;
   full.mask = 0xFF;
   hidden.customIndex = 0x123456;
-  // Mask 0 (never visible) crashes lavapipe 26.1.6 (segfault inside the trace; to be investigated: driver
-  // or framework/vk/accel.cpp), so the nearest thing for now: a bit no ray below sets alone.
-  hidden.mask = 0x40;
-  hidden.transform = Transform::translation({0, 0, 1});  // in front of `full`, visible only to 0x40 rays
+  // Mask 0: never visible to any ray. Last in the TLAS: lavapipe 26.1.6 segfaults when a mask-0 instance
+  // is followed by another (README, "Driver and compiler issues found").
+  hidden.mask = 0x00;
+  hidden.transform = Transform::translation({0, 0, 1});  // in front of `full`: a ray that hits it is wrong
   high.customIndex = 0x800000;
   high.mask = 0x80;
   high.transform = Transform::translation({0, 0, 0.5f});
-  s.instances = {full, hidden, high};
+  s.instances = {full, high, hidden};
   s.hitGroups.push_back({});
   for (uint32_t cull : {0xFFu, 0x7Fu, 0x80u, 0x00u, 0x100u, 0xFFFFFF00u, 0xFFFFFFFFu, 0x17Fu})
     for (glm::vec2 q : grid(2, 0.2f, 0.8f)) {
