@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "framework/reference/trace.h"
+#include "framework/scene/builders.h"
 #include "scene_builders.h"
 
 namespace ser {
@@ -16,14 +17,7 @@ const HitGroup kSphere{AnyHit::None, IntersectionProgram::Sphere};
 // Box [0,4]x[0,2]x[0,2]: center (2,1,1), radius 0.5 * min extent = 1.
 const Aabb kBox{{0, 0, 0}, {4, 2, 2}};
 
-Ray ray(glm::vec3 o, glm::vec3 d, float tMin = 0, float tMax = 1e30f) {
-  Ray r;
-  r.origin = o;
-  r.direction = d;
-  r.tMin = tMin;
-  r.tMax = tMax;
-  return r;
-}
+Ray ray(glm::vec3 o, glm::vec3 d, float tMin = 0, float tMax = 1e30f) { return makeRay(o, d, tMin, tMax); }
 
 TEST(Sphere, EntryRootWithHitKindZeroAndOutwardNormal) {
   // o = (2,1,10), d = (0,0,-2): a = 4, b = -18, c = 80, disc = 4, t0 = (18 - 2)/4 = 4, t1 = 5.
