@@ -14,7 +14,7 @@ set_target_properties(ser-suite PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BI
 
 # The suite itself on the default device (lavapipe), validation required: every case must be Pass or
 # NotSupported with no validation error.
-add_test(NAME suite/lavapipe COMMAND ser-suite --validation=on --json ${PROJECT_BINARY_DIR}/suite-lavapipe.json)
+add_test(NAME suite/lavapipe COMMAND ser-suite --tier full --validation=on --json ${PROJECT_BINARY_DIR}/suite-lavapipe.json)
 set_tests_properties(suite/lavapipe PROPERTIES ENVIRONMENT "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json")
 
 file(GLOB SER_RUNNER_TESTS CONFIGURE_DEPENDS tests/*.sh)

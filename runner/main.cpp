@@ -21,6 +21,7 @@
 
 #include "framework/core/case.h"
 #include "framework/core/filter.h"
+#include "framework/core/tier.h"
 #include "framework/core/session.h"
 #include "framework/vk/instance.h"
 #include "framework/vk/validation.h"
@@ -89,7 +90,7 @@ int main(int argc, char** argv) {
              "the results match the baseline), 1 a case failed, 2 bad usage, 3 no Vulkan device, 4 no case "
              "selected, 5 bad input or output file.");
   bool list = false, measure = false, isolate = false, child = false;
-  std::string filter = "*", device, validation = "auto", shard, fails, flakes, skips, results, resume;
+  std::string filter = "*", tier = "default", device, validation = "auto", shard, fails, flakes, skips, results, resume;
   Outputs outputs;
   std::vector<std::string> caselists, merge, childCases;
   unsigned jobs = 1;
@@ -98,6 +99,9 @@ int main(int argc, char** argv) {
   int retries = 1, attempt = 0;
   app.add_flag("--list", list, "print the names of the selected cases, one per line, and exit");
   app.add_option("--filter", filter, "GoogleTest-style filter: POS1:POS2-NEG1:NEG2 ('*', '?' wildcards)");
+  app.add_option("--tier", tier, "smoke, default or full: how much of the case space runs (README, \"Tiers\")")
+      ->check(CLI::IsMember({"smoke", "default", "full"}))
+      ->default_str("default");
   app.add_option("--caselist", caselists, "run only the cases named in FILE, one per line (repeatable)")
       ->type_name("FILE");
   app.add_option("--shard", shard, "run shard I of N (1 <= I <= N): a stable split by case name")->type_name("I/N");
@@ -178,7 +182,7 @@ int main(int argc, char** argv) {
       return finish(*report, baseline, baselineGiven, true, outputs);
     }
 
-    // Selection: --filter, then the caselists (their union), the skips, the shard.
+    // Selection: --tier and --filter, then the caselists (their union), the skips, the shard.
     std::vector<std::string> listed;
     for (const auto& path : caselists) {
       auto names = ser::loadCaselist(path, ser::allCases());
@@ -186,14 +190,17 @@ int main(int argc, char** argv) {
     }
     std::sort(listed.begin(), listed.end());
     const ser::CaseFilter caseFilter(filter);
+    // A caselist names its cases exactly: the tier only narrows it when asked for.
+    const bool tierGiven = app.count("--tier") > 0;
+    const std::optional<ser::Tier> theTier = !caselists.empty() && !tierGiven ? ser::Tier::Full : *ser::parseTier(tier);
     const std::optional<ser::Shard> theShard = shard.empty() ? std::nullopt : std::optional(ser::parseShard(shard));
     std::vector<const ser::Case*> selected;
     for (const ser::Case& c : ser::allCases())
-      if (caseFilter.matches(c.name) && (caselists.empty() || std::binary_search(listed.begin(), listed.end(), c.name)) &&
+      if (ser::inTier(c.name, *theTier) && caseFilter.matches(c.name) && (caselists.empty() || std::binary_search(listed.begin(), listed.end(), c.name)) &&
           !baseline.skipped(c.name) && (!theShard || ser::inShard(c.name, *theShard)))
         selected.push_back(&c);
     if (selected.empty()) {
-      std::cerr << "ser-suite: no case matches --filter '" << filter << "'"
+      std::cerr << "ser-suite: no case matches --filter '" << filter << "' in tier " << ser::tierName(*theTier)
                 << (caselists.empty() && skips.empty() && shard.empty() ? "" : " with --caselist, --skips and --shard")
                 << " (" << ser::allCases().size() << " cases exist; try --list)\n";
       return ser::kExitNoMatch;
@@ -203,6 +210,8 @@ int main(int argc, char** argv) {
       return ser::kExitOk;
     }
 
+    std::cout << "tier " << ser::tierName(*theTier) << ": " << selected.size() << " of " << ser::allCases().size()
+              << " cases selected\n";
     if (isolate) {
       ser::IsolatedOptions o;
       o.supervisor.childCommand = {ser::selfExecutable(), "--child", "--device", device, "--validation", validation};

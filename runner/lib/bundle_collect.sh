@@ -4,14 +4,19 @@
 set -euo pipefail
 dst=$1/ser-suite-bundle multiarch=/usr/lib/x86_64-linux-gnu
 cp build/ser-suite "$dst/bin/"
-# The benchmark (runner/bench) travels too; it needs no library the suite does not.
-[ -x build/ser-bench ] && cp build/ser-bench "$dst/bin/"
-roots=(build/ser-suite "$multiarch/libvulkan.so.1" "$multiarch/libVkLayer_khronos_validation.so"
+# The benchmark (runner/bench) and the mutation driver (ser-mutate) travel too.
+for tool in ser-bench ser-mutate; do [ -x build/$tool ] && cp build/$tool "$dst/bin/"; done
+roots=(build/ser-suite build/ser-mutate "$multiarch/libvulkan.so.1" "$multiarch/libVkLayer_khronos_validation.so"
              "$multiarch/libGLdispatch.so.0" "$multiarch/libGLX.so.0" "$multiarch/libEGL.so.1"
              "$multiarch/libOpenGL.so.0" "$multiarch/libGL.so.1" "$multiarch/libGLESv2.so.2")
 for f in "${roots[@]}"; do
-  [ "$f" = build/ser-suite ] || cp -L "$f" "$dst/lib/"
+  case $f in build/*) ;; *) cp -L "$f" "$dst/lib/" ;; esac
   for lib in $(ldd "$f" | awk '/=> \// {print $3} /^\t\/lib64/ {print $1}'); do cp -Ln "$lib" "$dst/lib/"; done
 done
+# The SPIR-V cache of this build (keyed by compiler version and source, so entries stay valid elsewhere):
+# the device machine's time is scarce, and compiling every module there would spend it on glslang.
+cache=${SER_SHADER_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/ser-suite/spirv}
+mkdir -p "$dst/spirv-cache"
+[ -d "$cache" ] && cp -r "$cache/." "$dst/spirv-cache/"
 cp /usr/share/vulkan/explicit_layer.d/VkLayer_khronos_validation.json "$dst/layers/"
 strip --strip-debug "$dst/bin/"* "$dst/lib/"*.so* 2>/dev/null || true

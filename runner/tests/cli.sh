@@ -18,6 +18,10 @@ expect "--list prints case names" 0 "^core\.smoke\.single_triangle$" "$suite" --
 expect "--list honours --filter" 0 "^ser\.nv\.query\.property\.reordering_hint$" "$suite" --list --filter 'ser.nv.*'
 expect "negative filter removes cases" 4 "no case matches" "$suite" --list --filter 'core.*-core.smoke.*'
 expect "a filter matching nothing says so, exits 4" 4 "no case matches --filter 'nothing.here'" "$suite" --filter nothing.here
+expect "bad --tier value exits 2" 2 "--tier: huge not in" "$suite" --tier huge
+expect "a full-tier case is outside the default tier" 4 "in tier default" "$suite" --list --filter 'ser.nv.trace.ray_t_max.closest_hit.extreme_t_range'
+expect "--tier full selects it" 0 "^ser\.nv\.trace\.ray_t_max\.closest_hit\.extreme_t_range$" "$suite" --list --tier full --filter 'ser.nv.trace.ray_t_max.*'
+expect "a run names its tier" 0 "^tier smoke: 4 of [0-9]* cases selected$" "$suite" --tier smoke --filter 'ser.nv.query.*'
 expect "--device naming no device exits 3" 3 "no Vulkan device matches --device 'no-such-gpu'" "$suite" --device no-such-gpu --filter 'core.*'
 expect "no driver at all exits 3" 3 "no Vulkan device" env VK_DRIVER_FILES=/nonexistent.json "$suite" --filter 'core.*'
 expect "device report comes first" 0 "^Device 0: llvmpipe" "$suite" --filter 'ser.nv.query.*'
