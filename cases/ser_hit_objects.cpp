@@ -158,6 +158,8 @@ bool coreScene(const Scene& s) {
 // ser.<dialect>.reorder.hit_object.<form>.<getter>.<scene>: reorderThread(h) between trace and use, and the
 // EXT fused forms, must leave every getter and the execution exactly as without them (a reorder is
 // functionally invisible; TraceRay + ReorderThread + ExecuteShader equals traceRayEXT).
+// ser.<dialect>.reorder.hit_object.{two_hit_objects,both_payloads}.<scene>: a second object, or words in both
+// payloads, live across the reorder, checked with every getter.
 // ser.<dialect>.reorder.hit_object.<form>.bits_<N>.<hint>: the hinted forms, every bit count 0..32 and
 // every hint kind (fixed patterns and values from the hit), all getters at once on the multi_instance scene.
 std::vector<Case> reorderHitObjectFamily() {
@@ -166,10 +168,7 @@ std::vector<Case> reorderHitObjectFamily() {
   for (const Getter& g : hitObjectGetters()) all.push_back(&g);
   const FeatureSet base{Feature::RayTracingPipeline};
   for (Dialect dialect : kDialects)
-    for (ProbeReorder r : {ProbeReorder::Thread, ProbeReorder::ThreadHint, ProbeReorder::ReorderExecute,
-                           ProbeReorder::ReorderExecuteHint, ProbeReorder::TraceReorderExecute,
-                           ProbeReorder::TraceReorderExecuteHint, ProbeReorder::ExecuteThenReorder,
-                           ProbeReorder::Repeated, ProbeReorder::TwoObjects}) {
+    for (ProbeReorder r : kProbeReorders) {
       if (!probeReorderExists(dialect, r)) continue;
       const ProbeKey key{dialect, Construct::Trace, Stage::Raygen, r};
       const FeatureSet features = base | FeatureSet{dialectFeature(dialect)};
@@ -186,12 +185,16 @@ std::vector<Case> reorderHitObjectFamily() {
           continue;
         }
         if (!coreScene(*d->scene)) continue;
-        if (r == ProbeReorder::TwoObjects) {
-          // Both objects at once: every getter of the traced one and the recorded miss beside it.
+        if (r == ProbeReorder::TwoObjects || r == ProbeReorder::BothPayloads) {
+          // Every getter of the traced object, and beside it the recorded miss or the payloads' words.
           std::vector<const Getter*> both = all;
-          both.push_back(&secondHitObjectCheck());
-          cases.push_back({prefix + d->scene->name, features, nullptr,
-                           [key, data, both](Session& s) { return runGetters(s, key, *data, both); }});
+          both.push_back(r == ProbeReorder::TwoObjects ? &secondHitObjectCheck() : &bothPayloadsCheck());
+          // BothPayloads reorders with a per-lane hint of 8 bits (its reorder is a hinted one).
+          const ProbeHint hint = r == ProbeReorder::BothPayloads ? ProbeHint::PerLane : ProbeHint::Zero;
+          const uint32_t bits = r == ProbeReorder::BothPayloads ? 8 : 0;
+          cases.push_back({prefix + d->scene->name, features, nullptr, [key, data, both, hint, bits](Session& s) {
+                             return runGetters(s, key, *data, both, hint, bits);
+                           }});
           continue;
         }
         for (const Getter& g : hitObjectGetters()) {

@@ -4,7 +4,8 @@
 // NONE every call is a no-op and all of this must still hold.
 //
 // Cases (per dialect): hint.bits_<0..32>.<hint kind> (165), live_state.<type>.<shape> (48),
-// side_effects.<effect>.<shape> (8), subgroup.<check>.<shape> (8), control_flow.reorder_count.<shape> (4).
+// side_effects.<effect>.<shape> (8), subgroup.<check>.<shape> (8), control_flow.reorder_count.<shape> (4),
+// large_launch.<invocations>.per_lane (2).
 // Every case of one (shape, hint, bits) shares one dispatch.
 #include <functional>
 
@@ -21,6 +22,9 @@ constexpr ReorderShape kShapes[] = {ReorderShape::Hint, ReorderShape::Loop, Reor
                                     ReorderShape::Repeated};
 constexpr HintKind kHints[] = {HintKind::Zero, HintKind::AllOnes, HintKind::AboveBits, HintKind::Uniform,
                                HintKind::PerLane};
+
+// 2^16 and 2^20 invocations (the latter's buffer is 384 MiB); devices must allow 2^30 in one dispatch.
+constexpr uint32_t kLargeLaunches[] = {1u << 16, 1u << 20};
 
 // Shapes other than Hint fix their own hints; they run with these.
 constexpr HintKind kShapeHint = HintKind::PerLane;
@@ -45,25 +49,32 @@ uint32_t word(const ReorderResult& r, uint32_t i, uint32_t k) { return r.words[i
 
 // State words [first, first + count): before the reorder as the CPU mirror says, after it bit-identical.
 void checkState(const ReorderResult& r, Expectations& e, uint32_t first, uint32_t count) {
-  for (uint32_t i = 0; i < kReorderLaunch; ++i)
+  for (uint32_t i = 0; i < r.launch; ++i)
     for (uint32_t k = first; k < first + count; ++k) {
-      const uint32_t want = expectedStateWord(i, k, kReorderLaunch);
-      e.equalHex(i, "state word " + std::to_string(k) + " before the reorder", want, word(r, i, k));
-      e.equalHex(i, "state word " + std::to_string(k) + " after the reorder", want, word(r, i, kAfter + k));
+      // The field names are built only for a mismatch: large launches check tens of millions of words.
+      const uint32_t want = expectedStateWord(i, k, r.launch);
+      for (const uint32_t at : {k, kAfter + k}) {
+        if (word(r, i, at) == want) {
+          e.check();
+          continue;
+        }
+        e.equalHex(i, "state word " + std::to_string(k) + (at == k ? " before" : " after") + " the reorder", want,
+                   word(r, i, at));
+      }
     }
 }
 
 void checkSideEffects(const ReorderResult& r, Expectations& e, bool counter) {
   if (counter) {
     // Each invocation adds 1 before and 1 after: a duplicated or lost invocation shows here.
-    e.equal(0, "atomic counter", 2 * kReorderLaunch, r.counter);
+    e.equal(0, "atomic counter", 2 * r.launch, r.counter);
     return;
   }
-  for (uint32_t i = 0; i < kReorderLaunch; ++i) e.equal(i, "per-invocation slot", 2, word(r, i, kSlotWord));
+  for (uint32_t i = 0; i < r.launch; ++i) e.equal(i, "per-invocation slot", 2, word(r, i, kSlotWord));
 }
 
 void checkSubgroup(const ReorderResult& r, Expectations& e, bool bounds) {
-  for (uint32_t i = 0; i < kReorderLaunch; ++i) {
+  for (uint32_t i = 0; i < r.launch; ++i) {
     const uint32_t add = word(r, i, kSubgroupAddWord), ballot = word(r, i, kBallotWord);
     if (bounds) {
       e.check();
@@ -82,7 +93,7 @@ void checkAll(const ReorderResult& r, Expectations& e, ReorderShape shape, bool 
   checkSideEffects(r, e, false);
   checkSubgroup(r, e, false);
   checkSubgroup(r, e, true);
-  for (uint32_t i = 0; i < kReorderLaunch; ++i) e.equal(i, "reorders performed", expectedReorders(shape, i), word(r, i, kReordersWord));
+  for (uint32_t i = 0; i < r.launch; ++i) e.equal(i, "reorders performed", expectedReorders(shape, i), word(r, i, kReordersWord));
 }
 
 // Subgroup operations in ray generation shaders need the device's subgroup support there.
@@ -114,6 +125,11 @@ std::vector<Case> reorderFamily() {
         cases.push_back(makeCase(prefix + "hint.bits_" + std::to_string(bits) + "." + hintName(h),
                                  {d, ReorderShape::Hint, false}, h, bits,
                                  [](const ReorderResult& r, Expectations& e) { checkAll(r, e, ReorderShape::Hint, false); }));
+    // Large launches (many subgroups, most of them reordered away from where they started): everything at once.
+    for (uint32_t launch : kLargeLaunches)
+      cases.push_back(makeCase(prefix + "large_launch." + std::to_string(launch) + ".per_lane",
+                               {d, ReorderShape::Hint, false, launch}, HintKind::PerLane, 16,
+                               [](const ReorderResult& r, Expectations& e) { checkAll(r, e, ReorderShape::Hint, false); }));
     for (ReorderShape shape : kShapes) {
       const std::string s = shapeName(shape);
       for (const StateType& t : kTypes)
@@ -129,8 +145,8 @@ std::vector<Case> reorderFamily() {
                                kShapeBits, [](const ReorderResult& r, Expectations& e) { checkSubgroup(r, e, true); }));
       cases.push_back(makeCase(prefix + "control_flow.reorder_count." + s, {d, shape, false}, kShapeHint, kShapeBits,
                                [shape](const ReorderResult& r, Expectations& e) {
-                                 for (uint32_t i = 0; i < kReorderLaunch; ++i)
-                                   e.equal(i, "reorders performed", expectedReorders(shape, i), r.words[i * kReorderWords + kReordersWord]);
+                                 for (uint32_t i = 0; i < r.launch; ++i)
+                                   e.equal(i, "reorders performed", expectedReorders(shape, i), word(r, i, kReordersWord));
                                }));
     }
   }

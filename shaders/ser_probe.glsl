@@ -41,6 +41,7 @@ struct HitObjectRecord {
   uint payloadTail;
   uint secondState;     // a second hit object kept live across the reorder (ProbeReorder::TwoObjects)
   uint secondSbtIndex;
+  uvec4 livePayloads;   // trace and execute payload words kept live across a reorder (ProbeReorder::BothPayloads)
 };
 
 // What record-hit encodes for a ray: the reference model's hit.
@@ -99,7 +100,7 @@ void recordGetters(uint i, HitObject h) {
   p.state = (hoIsHit(h) ? 1u : 0u) | (hoIsMiss(h) ? 2u : 0u) | (hoIsEmpty(h) ? 4u : 0u);
   p.instanceId = 0u; p.instanceCustomIndex = 0u; p.geometryIndex = 0u; p.primitiveIndex = 0u; p.hitKind = 0u;
   p.sbtRecordIndex = 0u; p.rayFlags = 0u; p.shaderRecordId = 0u; p.tMin = 0.0; p.tMax = 0.0;
-  p.secondState = 0u; p.secondSbtIndex = 0u;
+  p.secondState = 0u; p.secondSbtIndex = 0u; p.livePayloads = uvec4(0u);
   p.worldOrigin = vec3(0.0); p.worldDirection = vec3(0.0); p.objectOrigin = vec3(0.0); p.objectDirection = vec3(0.0);
   p.objectToWorld = mat4x3(0.0); p.worldToObject = mat4x3(0.0); p.attributes = vec4(0.0);
   // Getters are only defined for what was encoded: nothing for an empty object, ray values and the SBT

@@ -55,8 +55,9 @@ Tier tierOf(const std::string& caseName) {
   const std::string_view family = p[2];
   if (family == "reorder") {
     if (p[3] == "hint" && p.size() >= 5) return hintBitsTier(p[4]);
+    if (p[3] == "large_launch") return Tier::Default;
     // ser.<d>.reorder.hit_object.<form>[.<check>].<scene>: the hit object comes from raygen.
-    if (p[3] == "hit_object" && p.size() >= 6) return sceneTier(p.back());
+    if (p[3] == "hit_object" && p.size() >= 6) return p[5].starts_with("bits_") ? hintBitsTier(p[5]) : sceneTier(p.back());
     return Tier::Smoke;
   }
   // ser.<d>.<construct>.<check>.<stage>.<scene>

@@ -147,6 +147,16 @@ const Getter& secondHitObjectCheck() {
   return check;
 }
 
+const Getter& bothPayloadsCheck() {
+  static const Getter check{"both_payloads", kAllKinds, false, [](const CheckInput& in, Expectations& e, ErrorStats&) {
+    const uint32_t i = static_cast<uint32_t>(in.index);
+    static const char* what[] = {"trace payload marker after the reorder", "trace payload tail after the reorder",
+                                 "execute payload marker after the reorder", "execute payload tail after the reorder"};
+    for (uint32_t k = 0; k < 4; ++k) e.equalHex(in.index, what[k], livePayloadWord(i, k), in.got.livePayloads[k]);
+  }};
+  return check;
+}
+
 unsigned kindBit(ObjectKind k) {
   switch (k) {
     case ObjectKind::Hit: return kHitKind;

@@ -32,6 +32,8 @@ struct Getter {
 const std::vector<Getter>& hitObjectGetters();
 // ProbeReorder::TwoObjects: the second object, a recorded miss, is still that miss after the reorder.
 const Getter& secondHitObjectCheck();
+// ProbeReorder::BothPayloads: the words of both payloads after the reorder.
+const Getter& bothPayloadsCheck();
 unsigned kindBit(ObjectKind k);
 
 }  // namespace ser

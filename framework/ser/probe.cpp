@@ -66,6 +66,7 @@ const char* probeReorderName(ProbeReorder r) {
     case ProbeReorder::ExecuteThenReorder: return "execute_then_reorder";
     case ProbeReorder::Repeated: return "repeated";
     case ProbeReorder::TwoObjects: return "two_hit_objects";
+    case ProbeReorder::BothPayloads: return "both_payloads";
   }
   return "?";
 }
@@ -73,7 +74,8 @@ const char* probeReorderName(ProbeReorder r) {
 bool probeReorderExists(Dialect d, ProbeReorder r) {
   // The fused forms are EXT only.
   return d == Dialect::Ext || r == ProbeReorder::None || r == ProbeReorder::Thread || r == ProbeReorder::ThreadHint ||
-         r == ProbeReorder::ExecuteThenReorder || r == ProbeReorder::Repeated || r == ProbeReorder::TwoObjects;
+         r == ProbeReorder::ExecuteThenReorder || r == ProbeReorder::Repeated || r == ProbeReorder::TwoObjects ||
+         r == ProbeReorder::BothPayloads;
 }
 
 bool probeReorderHasHint(ProbeReorder r) {
@@ -155,6 +157,12 @@ std::string constructCode(Construct c) {
 
 }  // namespace
 
+uint32_t pcgHash(uint32_t v) {
+  const uint32_t s = v * 747796405u + 2891336453u;
+  const uint32_t w = ((s >> ((s >> 28u) + 4u)) ^ s) * 277803737u;
+  return (w >> 22u) ^ w;
+}
+
 uint32_t probeRecursionDepth(const ProbeKey& key) {
   // raygen probe: its trace and execute are depth 1. Closest-hit / miss probe: under the primary trace.
   return key.stage == Stage::Raygen ? 1 : 2;
@@ -182,6 +190,16 @@ void reorderCode(ProbeReorder r, std::string& construct, std::string& reorder, s
                 "  reorderThread(h);";
       execute = "probes[i].secondState = (hoIsHit(h2) ? 1u : 0u) | (hoIsMiss(h2) ? 2u : 0u) | (hoIsEmpty(h2) ? 4u : 0u);\n"
                 "  probes[i].secondSbtIndex = hoGetSbtRecordIndex(h2);\n  hoExecute(h, EXEC_LOCATION);";
+      break;
+    // Words in both payloads (the trace's at location 3, the execute's) must come through a hinted reorder;
+    // the execute payload's words are then cleared, so that its check after the execute is the usual one.
+    case ProbeReorder::BothPayloads:
+      reorder = "tracePayload.marker = 0x7AC00000u | (i & 0xFFFFu);\n  tracePayload.tail = pcgHash(i);\n"
+                "  executePayload.marker = 0xE8EC0000u | (i & 0xFFFFu);\n  executePayload.tail = pcgHash(i ^ 0x9E3779B9u);\n"
+                "  reorderThread(h, hintFor(i, h), reorderBits);\n"
+                "  const uvec4 live = uvec4(tracePayload.marker, tracePayload.tail, executePayload.marker, executePayload.tail);\n"
+                "  executePayload.marker = 0u;\n  executePayload.tail = 0u;";
+      execute = "probes[i].livePayloads = live;\n  hoExecute(h, EXEC_LOCATION);";
       break;
     case ProbeReorder::Repeated:
       reorder = "reorderThread(h);\n  reorderThread(h, hintFor(i, h), reorderBits);\n"

@@ -53,7 +53,14 @@ enum class ProbeReorder {
   ExecuteThenReorder,       // execute first, then reorderThread(h), then read the getters
   Repeated,                 // reorderThread(h), reorderThread(h, hint, bits), reorderThread(hint, bits), execute
   TwoObjects,               // a second hit object (a recorded miss) live across reorderThread(h)
+  BothPayloads,             // words in the trace and the execute payload live across reorderThread(h, hint, bits)
 };
+// Every form but None, in the order the families generate them.
+inline constexpr ProbeReorder kProbeReorders[] = {
+    ProbeReorder::Thread,          ProbeReorder::ThreadHint,          ProbeReorder::ReorderExecute,
+    ProbeReorder::ReorderExecuteHint, ProbeReorder::TraceReorderExecute, ProbeReorder::TraceReorderExecuteHint,
+    ProbeReorder::ExecuteThenReorder, ProbeReorder::Repeated,         ProbeReorder::TwoObjects,
+    ProbeReorder::BothPayloads};
 const char* probeReorderName(ProbeReorder r);  // "thread", "thread_hint", "reorder_execute", ...
 bool probeReorderExists(Dialect d, ProbeReorder r);
 bool probeReorderHasHint(ProbeReorder r);
@@ -96,14 +103,25 @@ struct HitObjectRecord {
   uint32_t payloadTail;    // kPayloadTail | record
   uint32_t secondState;     // ProbeReorder::TwoObjects: the second object's kState* bits and SBT record
   uint32_t secondSbtIndex;
+  uint32_t livePayloads[4];  // ProbeReorder::BothPayloads: trace marker, trace tail, execute marker, execute tail
 };
-static_assert(sizeof(HitObjectRecord) == 224);
+static_assert(sizeof(HitObjectRecord) == 240);
 static_assert(offsetof(HitObjectRecord, payloadMarker) == 208);
 inline constexpr uint32_t kPayloadMarker = 0xC0DE0000, kPayloadTail = 0x7A110000;
 static_assert(offsetof(HitObjectRecord, tMin) == 40);
 static_assert(offsetof(HitObjectRecord, objectToWorld) == 96);
 static_assert(offsetof(HitObjectRecord, attributes) == 192);
 inline constexpr uint32_t kStateHit = 1, kStateMiss = 2, kStateEmpty = 4;
+// What ProbeReorder::BothPayloads leaves in livePayloads for ray i (ser_probe.glsl's pcgHash is pcgHash here).
+uint32_t pcgHash(uint32_t v);
+inline uint32_t livePayloadWord(uint32_t i, uint32_t k) {
+  switch (k) {
+    case 0: return 0x7AC00000u | (i & 0xFFFFu);
+    case 1: return pcgHash(i);
+    case 2: return 0xE8EC0000u | (i & 0xFFFFu);
+    default: return pcgHash(i ^ 0x9E3779B9u);
+  }
+}
 
 // shaders/ser_probe.glsl: HitInput, what record-hit encodes.
 struct HitInput {

@@ -35,7 +35,8 @@ const char* hintName(HintKind h) {
 }
 
 std::string ReorderKey::name() const {
-  return std::string(dialectName(dialect)) + ".reorder." + shapeName(shape) + (wide ? ".wide" : "");
+  return std::string(dialectName(dialect)) + ".reorder." + shapeName(shape) + (wide ? ".wide" : "") +
+         (launch != kReorderLaunch ? "." + std::to_string(launch) : "");
 }
 
 namespace {
@@ -93,7 +94,7 @@ const ReorderResult& runReorder(Session& session, const ReorderKey& key, HintKin
   const std::string id = "reorder.result." + key.name() + "." + hintName(hint) + "." + std::to_string(bits);
   return session.shared<ReorderResult>(id, [&] {
     Device& device = session.device(reorderFeatures(key));
-    Buffer words(device, sizeof(uint32_t) * kReorderWords * kReorderLaunch, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    Buffer words(device, sizeof(uint32_t) * kReorderWords * key.launch, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     words.fill(0);
     const uint32_t control[4] = {bits, static_cast<uint32_t>(hint), 0, 0};
     Buffer controlBuffer = makeBuffer(device, std::span<const uint32_t>(control), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
@@ -112,23 +113,19 @@ const ReorderResult& runReorder(Session& session, const ReorderKey& key, HintKin
     device.submit([&](VkCommandBuffer cmd) {
       vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, shared.pipeline->handle());
       set.bind(cmd);
-      traceRays(cmd, sbt, kReorderLaunch);
+      traceRays(cmd, sbt, key.launch);
     });
     auto r = std::make_unique<ReorderResult>();
     r->words = words.read<uint32_t>();
     r->counter = controlBuffer.read<uint32_t>()[2];
+    r->launch = key.launch;
     return r;
   });
 }
 
 namespace {
 
-uint32_t pcg(uint32_t v) {
-  const uint32_t s = v * 747796405u + 2891336453u;
-  const uint32_t w = ((s >> ((s >> 28u) + 4u)) ^ s) * 277803737u;
-  return (w >> 22u) ^ w;
-}
-uint32_t seed(uint32_t i, uint32_t k) { return pcg(i * 64u + k); }
+uint32_t seed(uint32_t i, uint32_t k) { return pcgHash(i * 64u + k); }  // ser_reorder.rgen's pcg
 uint32_t fbits(uint32_t x) { return (x & 0x807FFFFFu) | 0x3F000000u; }
 
 }  // namespace

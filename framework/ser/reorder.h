@@ -34,12 +34,14 @@ struct ReorderKey {
   Dialect dialect;
   ReorderShape shape;
   bool wide;  // also int64 and float64 state (needs shaderInt64 and shaderFloat64)
+  uint32_t launch = kReorderLaunch;  // invocations (the large_launch cases: many more)
   std::string name() const;
 };
 
 struct ReorderResult {
   std::vector<uint32_t> words;  // kReorderWords per invocation
   uint32_t counter = 0;
+  uint32_t launch = 0;  // invocations
 };
 
 // The pipeline's shader (for compile-only tests).

@@ -26,10 +26,7 @@ std::vector<ProbeKey> allKeys() {
         if (constructExists(d, c)) keys.push_back({d, c, s});
   // Reorders and the fused forms: ray generation only, on traced objects.
   for (Dialect d : {Dialect::Ext, Dialect::Nv})
-    for (ProbeReorder r : {ProbeReorder::Thread, ProbeReorder::ThreadHint, ProbeReorder::ReorderExecute,
-                           ProbeReorder::ReorderExecuteHint, ProbeReorder::TraceReorderExecute,
-                           ProbeReorder::TraceReorderExecuteHint, ProbeReorder::ExecuteThenReorder,
-                           ProbeReorder::Repeated, ProbeReorder::TwoObjects})
+    for (ProbeReorder r : kProbeReorders)
       if (probeReorderExists(d, r)) keys.push_back({d, Construct::Trace, Stage::Raygen, r});
   // Execute with a payload of another type and location.
   for (Dialect d : {Dialect::Ext, Dialect::Nv})
