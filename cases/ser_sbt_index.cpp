@@ -1,0 +1,63 @@
+// ser.<dialect>.sbt_record_index.<value>: SBT record indices far beyond the table, up to the largest the
+// device allows. EXT sets one on a traced hit (hitObjectSetShaderBindingTableRecordIndexEXT), NV records a
+// hit with one (hitObjectRecordHitWithIndexNV); hitObjectGetShaderBindingTableRecordIndex must return it and
+// the rest of the object must not change. Nothing is executed (no such record exists).
+// EXT bounds the index by maxShaderBindingTableRecordIndex (at least 2^28 - 1); NV states no bound, so its
+// cases stop at 2^28 - 1, the value every EXT device must take.
+#include "framework/compare/expectations.h"
+#include "framework/core/case.h"
+#include "framework/core/session.h"
+#include "framework/ser/row_pipelines.h"
+
+namespace ser {
+namespace {
+
+struct IndexValue {
+  const char* name;
+  uint32_t first, step;  // ray i gets first + i * step
+  bool deviceMax;        // first = maxShaderBindingTableRecordIndex - (kRowRays - 1) * step (EXT only)
+};
+constexpr IndexValue kValues[] = {
+    {"zero", 0, 0, false},           {"one", 1, 0, false},          {"per_ray", 0x1000, 0x111, false},
+    {"bits_16", 0xFFFF, 0, false},   {"bit_16", 0x10000, 0, false}, {"bits_24", 0xFFFFFF, 0, false},
+    {"required_max", (1u << 28) - 1, 0, false}, {"required_max_per_ray", (1u << 28) - kRowRays, 1, false},
+    {"device_max", 0, 0, true},      {"device_max_per_ray", 0, 1, true},
+};
+
+Result checkIndex(Session& s, Dialect d, const IndexValue& v) {
+  uint32_t first = v.first;
+  if (v.deviceMax) first = *s.info().serExt->maxShaderBindingTableRecordIndex - (kRowRays - 1) * v.step;
+  const FeatureSet f{Feature::RayTracingPipeline, dialectFeature(d)};
+  const std::vector<uint32_t>& w = runRow(s, f, sbtIndexPipeline(d), RowGeometry::OpaqueTriangles, {first, v.step});
+  Expectations e("ray");
+  for (uint32_t i = 0; i < kRowRays; ++i) {
+    const uint32_t* r = &w[i * kRowWords];
+    // EXT traces, so its far rays miss (and keep the miss index 0); NV records a hit for every ray.
+    if (d == Dialect::Ext && !rowRayHits(i)) {
+      e.equal(i, "state (IsHit | IsMiss << 1 | IsEmpty << 2)", kStateMiss, r[0]);
+      e.equal(i, "SBT record index of the miss", 0, r[1]);
+      continue;
+    }
+    e.equal(i, "state (IsHit | IsMiss << 1 | IsEmpty << 2)", kStateHit, r[0]);
+    e.equal(i, "SBT record index", first + i * v.step, r[1]);
+    e.equal(i, "primitive index", i % kRowPrimitives, r[2]);
+    e.equal(i, "instance id", 0, r[3]);
+  }
+  return e.result();
+}
+
+std::vector<Case> sbtIndexFamily() {
+  std::vector<Case> cases;
+  for (Dialect d : {Dialect::Ext, Dialect::Nv})
+    for (const IndexValue& v : kValues) {
+      if (v.deviceMax && d != Dialect::Ext) continue;
+      cases.push_back({std::string("ser.") + dialectName(d) + ".sbt_record_index." + v.name,
+                       {Feature::RayTracingPipeline, dialectFeature(d)}, nullptr,
+                       [d, &v](Session& s) { return checkIndex(s, d, v); }});
+    }
+  return cases;
+}
+
+}  // namespace
+SER_FAMILY(sbtIndexFamily);
+}  // namespace ser

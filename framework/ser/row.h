@@ -1,0 +1,46 @@
+// The row scene and its one-pipeline runner, shared by the small hit-object families that need values a
+// library scene does not vary (procedural attribute types, SBT record indices far beyond the table, a trace
+// payload written by any-hit). Everything about it is closed-form, so those families need no expected/ file:
+//   primitive k (k < kRowPrimitives) covers x in [k, k + 0.5], y in [0, 0.5] at z = 2: a box reaching to
+//   z = 2.5, or the triangle (k,0,2) (k+0.5,0,2) (k,0.5,2); ray k starts at (k + 0.125, 0.125, 0) along +z,
+//   with tMin 0 and tMax 100, and hits primitive k only; rays kRowPrimitives.. start at x = -4 and miss.
+// Shaders: shaders/ser_row.glsl (bindings 0 TLAS, 1 kRowWords words per ray, 2 control words).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "framework/scene/scene.h"
+#include "framework/ser/probe.h"
+#include "framework/vk/features.h"
+
+namespace ser {
+
+class Session;
+
+inline constexpr uint32_t kRowPrimitives = 16, kRowRays = 18, kRowWords = 32, kRowControlWords = 8;
+
+enum class RowGeometry { Boxes, OpaqueTriangles, NonOpaqueTriangles };
+Scene rowScene(RowGeometry geometry);
+inline bool rowRayHits(uint32_t ray) { return ray < kRowPrimitives; }
+
+// One pipeline: raygen, one miss, one hit group of closest-hit plus an optional any-hit or intersection.
+struct RowPipeline {
+  std::string name;  // the pipeline's cache key in the session
+  ProbeShader raygen, miss, closestHit;
+  std::optional<ProbeShader> anyHit, intersection;
+  std::vector<ProbeShader> shaders() const;  // every module (for compile-only tests)
+};
+
+// Runs kRowRays rays through `pipeline` over the row of `geometry`, with `control` in binding 2; returns
+// kRowWords words per ray (cached in the session by pipeline name and control words).
+const std::vector<uint32_t>& runRow(Session& session, const FeatureSet& features, const RowPipeline& pipeline,
+                                    RowGeometry geometry, const std::vector<uint32_t>& control);
+
+// What shaders/ser_row.glsl's rowWord gives: pcgHash(k * 8 + j), or for a float lane the same bits with the
+// exponent forced into [0.5, 2) (finite, normal, never flushed).
+uint32_t rowWord(uint32_t primitive, uint32_t j, bool floatLane);
+
+}  // namespace ser

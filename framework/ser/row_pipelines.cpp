@@ -1,0 +1,88 @@
+#include "framework/ser/row_pipelines.h"
+
+namespace ser {
+namespace {
+
+std::vector<AttributeType::Lane> lanes(const std::string& base, const std::vector<std::string>& parts, char kind) {
+  std::vector<AttributeType::Lane> out;
+  for (const std::string& p : parts) out.push_back({base + p, kind});
+  return out;
+}
+
+std::string readCode(const AttributeType& t, uint32_t firstWord) {
+  std::string code;
+  for (size_t j = 0; j < t.lanes.size(); ++j) {
+    const AttributeType::Lane& l = t.lanes[j];
+    const std::string value = l.kind == 'f' ? "floatBitsToUint(" + l.expr + ")" : l.kind == 'i' ? "uint(" + l.expr + ")" : l.expr;
+    code += "words[o + " + std::to_string(firstWord + j) + "u] = " + value + ";\n  ";
+  }
+  return code;
+}
+
+std::string writeCode(const AttributeType& t) {
+  std::string code;
+  for (size_t j = 0; j < t.lanes.size(); ++j) {
+    const AttributeType::Lane& l = t.lanes[j];
+    const std::string w = "rowWord(k, " + std::to_string(j) + "u, " + (l.kind == 'f' ? "true" : "false") + ")";
+    code += l.expr + " = " + (l.kind == 'f' ? "uintBitsToFloat(" + w + ")" : l.kind == 'i' ? "int(" + w + ")" : w) + ";\n  ";
+  }
+  return code;
+}
+
+const char* dialectMacro(Dialect d) { return d == Dialect::Ext ? "EXT" : "NV"; }
+
+}  // namespace
+
+const std::vector<AttributeType>& attributeTypes() {
+  static const std::vector<AttributeType> types = {
+      {"float", "", "float attr", {{"attr", 'f'}}},
+      {"vec2", "", "vec2 attr", lanes("attr.", {"x", "y"}, 'f')},
+      {"vec3", "", "vec3 attr", lanes("attr.", {"x", "y", "z"}, 'f')},
+      {"vec4", "", "vec4 attr", lanes("attr.", {"x", "y", "z", "w"}, 'f')},
+      {"ivec2", "", "ivec2 attr", lanes("attr.", {"x", "y"}, 'i')},
+      {"uvec4", "", "uvec4 attr", lanes("attr.", {"x", "y", "z", "w"}, 'u')},
+      {"struct_mixed", "struct Mixed { uint a; float b; ivec2 c; };", "Mixed attr",
+       {{"attr.a", 'u'}, {"attr.b", 'f'}, {"attr.c.x", 'i'}, {"attr.c.y", 'i'}}},
+      {"uint_array_8", "", "uint attr[8]", lanes("attr", {"[0]", "[1]", "[2]", "[3]", "[4]", "[5]", "[6]", "[7]"}, 'u')},
+      {"vec4_array_2", "", "vec4 attr[2]",
+       lanes("attr", {"[0].x", "[0].y", "[0].z", "[0].w", "[1].x", "[1].y", "[1].z", "[1].w"}, 'f')},
+  };
+  return types;
+}
+
+RowPipeline attributePipeline(std::optional<Dialect> d, const AttributeType& t) {
+  const Substitutions attr = {{"ATTR_DECL", t.decl}, {"ATTR_VAR", t.var}};
+  auto with = [&](Substitutions s) {
+    s.insert(attr.begin(), attr.end());
+    return s;
+  };
+  RowPipeline p;
+  p.name = std::string("attributes.") + (d ? dialectName(*d) : "core") + "." + t.name;
+  p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_attributes.rgen",
+              with({{"DIALECT", d ? dialectMacro(*d) : "CORE"}, {"READ_ATTR", d ? readCode(t, 4) : ""}})};
+  p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row.rmiss", {}};
+  p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_attributes.rchit", with({{"READ_ATTR", readCode(t, 16)}})};
+  p.intersection = ProbeShader{VK_SHADER_STAGE_INTERSECTION_BIT_KHR, "ser_attributes.rint", with({{"WRITE_ATTR", writeCode(t)}})};
+  return p;
+}
+
+RowPipeline sbtIndexPipeline(Dialect d) {
+  RowPipeline p;
+  p.name = std::string("sbt_index.") + dialectName(d);
+  p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_sbt_index.rgen", {{"DIALECT", dialectMacro(d)}}};
+  p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row.rmiss", {}};
+  p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_row_plain.rchit", {}};
+  return p;
+}
+
+RowPipeline tracePayloadPipeline(Dialect d) {
+  RowPipeline p;
+  p.name = std::string("trace_payload.") + dialectName(d);
+  p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_trace_payload.rgen", {{"DIALECT", dialectMacro(d)}}};
+  p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row.rmiss", {}};
+  p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_row_plain.rchit", {}};
+  p.anyHit = ProbeShader{VK_SHADER_STAGE_ANY_HIT_BIT_KHR, "ser_trace_payload.rahit", {}};
+  return p;
+}
+
+}  // namespace ser

@@ -1,0 +1,38 @@
+// The pipelines of the row-scene families (framework/ser/row.h) and what each leaves per ray:
+//   procedural attributes (ser.<d>.procedural_attributes.<type>): shaders/ser_attributes.*; words 0 state,
+//     1 primitive, 2 hit kind, 3 execute marker, 4.. the hit object's attributes, 16.. the closest-hit's.
+//   SBT record index (ser.<d>.sbt_record_index.<value>): shaders/ser_sbt_index.rgen; words 0 state,
+//     1 SBT record index, 2 primitive, 3 instance.
+//   trace payload (ser.<d>.trace_payload.<check>): shaders/ser_trace_payload.*; words 0 state, 1-3 the
+//     trace payload after the trace (count, marker, untouched), 4 primitive, 5 execute marker, 6-8 the trace
+//     payload after the execute.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "framework/ser/row.h"
+
+namespace ser {
+
+// One hitAttributeEXT type, as lanes of 32-bit words: each lane an lvalue of `attr` and its kind.
+struct AttributeType {
+  std::string name;  // in case names: "vec3", "uint_array_8", ...
+  std::string decl;  // a struct declaration, if the type needs one
+  std::string var;   // the declaration after the storage qualifier: "vec3 attr", "uint attr[8]"
+  struct Lane {
+    std::string expr;  // "attr.x", "attr[3]", "attr.c.y"
+    char kind;         // 'f' float, 'i' int, 'u' uint
+  };
+  std::vector<Lane> lanes;  // at most 8: 32 bytes, the minimum every device's maxRayHitAttributeSize reaches
+};
+const std::vector<AttributeType>& attributeTypes();
+
+// No dialect: core ray tracing, traceRayEXT in place of the hit object (only the closest-hit words are written).
+RowPipeline attributePipeline(std::optional<Dialect> d, const AttributeType& t);
+RowPipeline sbtIndexPipeline(Dialect d);
+RowPipeline tracePayloadPipeline(Dialect d);
+
+inline constexpr uint32_t kRowHitKind = 7, kRowMissMarker = 0x3155, kRowHitMarker = 0xC0DE0000;
+
+}  // namespace ser
