@@ -134,7 +134,7 @@ Result runScene(Session& session, const Scene& scene) {
                      leakRays + (leaks > 3 ? ", ..." : "") + "); " + result.message;
   }
   result.errors = std::make_shared<const ErrorStats>(std::move(stats));
-  return result;
+  return beyondFloat(std::move(result), scene.beyondFloat);
 }
 
 std::vector<Case> sceneFamily() {

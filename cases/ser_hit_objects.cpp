@@ -79,7 +79,7 @@ Result runGetters(Session& session, const ProbeKey& key, const SceneData& d, con
   Result r = expect.result();
   r.message = std::to_string(rays) + " rays, " + r.message;
   r.errors = errors;
-  return r;
+  return beyondFloat(std::move(r), scene.beyondFloat);
 }
 
 // Setting the SBT record index changes only which record the object names: the getters of that record and

@@ -25,4 +25,11 @@ bool isFailure(Status status) {
   return status == Status::Fail || status == Status::Crash || status == Status::Timeout;
 }
 
+Result beyondFloat(Result r, const std::string& why) {
+  if (why.empty() || r.status != Status::Fail) return r;
+  r.status = Status::QualityWarning;
+  r.message = "beyond float precision (" + why + "): " + r.message;
+  return r;
+}
+
 }  // namespace ser

@@ -43,4 +43,8 @@ struct Result {
   static Result compatibilityWarning(std::string m) { return {Status::CompatibilityWarning, std::move(m)}; }
 };
 
+// A Fail on a scene no float implementation can be required to get exactly right (Scene::beyondFloat says
+// why; empty: nothing changes) becomes a QualityWarning, its message prefixed with the reason.
+Result beyondFloat(Result r, const std::string& why);
+
 }  // namespace ser

@@ -3,6 +3,7 @@
 #include "framework/scene/builders.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <numeric>
@@ -145,6 +146,17 @@ Scene instanceScale(const char* name, float scale, glm::vec3 offset, bool rotate
   in.transform = t.then(Transform::translation(offset));
   in.customIndex = customIndex;
   s.instances.push_back(in);
+  // The inverse (world-to-object) is representable at every scale here, but an implementation that inverts
+  // through the float determinant (adjugate / det) over- or underflows when |det| leaves the float range.
+  const auto& m = in.transform.m;
+  const double det = double(m[0][0]) * (double(m[1][1]) * m[2][2] - double(m[1][2]) * m[2][1]) -
+                     double(m[0][1]) * (double(m[1][0]) * m[2][2] - double(m[1][2]) * m[2][0]) +
+                     double(m[0][2]) * (double(m[1][0]) * m[2][1] - double(m[1][1]) * m[2][0]);
+  if (std::abs(det) > std::numeric_limits<float>::max() || std::abs(det) < std::numeric_limits<float>::min()) {
+    char why[160];
+    std::snprintf(why, sizeof why, "the instance transform's determinant (%.0e) is outside the float range", det);
+    s.beyondFloat = why;
+  }
   s.hitGroups.push_back({});
   const auto world = [&](glm::vec3 local) {
     glm::dvec3 w;

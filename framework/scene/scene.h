@@ -138,6 +138,10 @@ struct Scene {
   std::vector<HitGroup> hitGroups;
   uint32_t missCount = 1;  // miss records; a ray's (missIndex & 0xFFFF) must be below this
   std::vector<Ray> rays;
+  // Non-empty: why no float implementation can be required to get this scene exactly right (an instance
+  // whose transform's determinant is outside the float range). Its mismatches are QualityWarnings, not Fails;
+  // the same checks are hard failures on every other scene.
+  std::string beyondFloat;
 };
 
 }  // namespace ser
