@@ -1,7 +1,7 @@
 # ser-mutate: mutation testing of the suite (main.cpp). The mutator is a library so its unit tests link it.
 add_library(ser_mutation STATIC mutator.cpp)
 target_include_directories(ser_mutation PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ser_mutation PUBLIC glslang::SPIRV)
+target_link_libraries(ser_mutation PUBLIC ser_framework)  # glslang (spirv.hpp11), SPIRV-Tools (spvBinaryParse)
 
 add_executable(ser-mutate main.cpp)
 # Cases register themselves from static initializers: link their objects whole (as ser-suite does).
@@ -13,10 +13,11 @@ add_executable(mutation_tests mutator_test.cpp)
 target_link_libraries(mutation_tests PRIVATE ser_mutation ser_framework GTest::gtest_main)
 gtest_discover_tests(mutation_tests TEST_PREFIX "mutation/" DISCOVERY_MODE PRE_TEST)
 
-# CI on lavapipe: every built-in mutant of the capture pipeline must be killed by a few scene cases, but
-# those listed (with why) in smoke_survivors.txt, which must survive.
+# CI on lavapipe: every built-in mutant (a built-in read as another, builtin.*; a float built-in a few ULPs or
+# 0.1% off, float.ulp:*) of the capture pipeline must be killed by a few scene cases, but those listed (with
+# why) in smoke_survivors.txt, which must survive. About 40 s on 2 cores.
 add_test(NAME mutation/scene_capture_smoke
-  COMMAND ser-mutate --tier smoke --operators "builtin.*" --expect-all-killed
+  COMMAND ser-mutate --tier smoke --operators "builtin.*,float.ulp:*" --expect-all-killed
     --equivalent ${CMAKE_CURRENT_SOURCE_DIR}/smoke_survivors.txt --json ${PROJECT_BINARY_DIR}/mutation-smoke.json)
 set_tests_properties(mutation/scene_capture_smoke PROPERTIES TIMEOUT 300
   ENVIRONMENT "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json")

@@ -1,6 +1,8 @@
 // ser-mutate: the suite's mutation score. Each mutant is one fault in one SPIR-V module (mutator.h); the
 // selected cases run against it in this process, and the mutant is killed when a case that passes on the
 // unmutated modules fails (Fail, Crash, Timeout). Survivors are holes in the suite or equivalent mutants.
+// Operators whose mutants are all equivalent by specification (Operator::equivalentBySpec: hint.bits) still
+// run, but are scored as equivalent; a kill of one is reported as a finding (and fails --expect-all-killed).
 //
 //   1. Discovery: the selected cases run once unmutated, with a hook that records every module compileGlsl
 //      returns. Cases that do not pass then (or are NotSupported) cannot kill and are left out.
@@ -150,7 +152,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"smoke", "default", "full"}));
   app.add_option("--filter", filter, "the cases to run against each mutant (GoogleTest-style; default: the tier's)");
   app.add_option("--modules", modules, "the modules to mutate, by compileGlsl name (wildcards; default: the tier's)");
-  app.add_option("--operators", operators, "operators, as FAMILY:FROM->TO patterns, e.g. 'builtin.*' (default *)");
+  app.add_option("--operators", operators,
+                 "operators, as FAMILY:NAME patterns, comma-separated, e.g. 'builtin.*', 'execute.*', 'float.ulp:4ulp' "
+                 "(default *; mutator.h lists them)");
   app.add_option("--device", device, "physical device: index or substring of its name (default: the first)");
   app.add_option("--validation", validation, "Khronos validation layer: on, off (default), auto")
       ->check(CLI::IsMember({"on", "off", "auto"}));
@@ -307,7 +311,8 @@ int main(int argc, char** argv) {
       std::cout.flush();
     }
 
-    // Scores: killed / (killed + survived) per family and overall; declared-equivalent survivors aside.
+    // Scores: killed / (killed + survived) per family and overall; survivors declared equivalent (--equivalent)
+    // or equivalent by specification (the operator's equivalentBySpec) aside.
     struct Score {
       size_t killed = 0, survived = 0, equivalent = 0, unexercised = 0;
     };
@@ -316,15 +321,23 @@ int main(int argc, char** argv) {
     std::vector<const Mutant*> survivors;
     bool ok = true;
     for (const Mutant& m : mutants) {
-      const bool equiv = equivalent.count(m.id()) > 0;
+      const bool bySpec = !m.op->equivalentBySpec.empty();
+      const bool equiv = bySpec || equivalent.count(m.id()) > 0;
       for (Score* s : {&families[m.op->family], &total}) {
-        if (m.outcome == "killed") ++s->killed;
-        else if (m.outcome == "not_exercised") ++s->unexercised;
+        if (m.outcome == "not_exercised") ++s->unexercised;
+        else if (bySpec) ++s->equivalent;  // killed or not: no score (a kill is a finding, below)
+        else if (m.outcome == "killed") ++s->killed;
         else if (equiv) ++s->equivalent;
         else ++s->survived;
       }
       if (m.outcome == "survived") survivors.push_back(&m);
-      if (m.outcome == "killed" && equiv && equivalent.at(m.id()).rfind("either", 0) != 0) {
+      if (m.outcome == "killed" && bySpec) {
+        // Not a score: a case that depends on what the specification leaves free, or a driver whose results
+        // depend on it.
+        std::cout << "equivalent by specification but killed (" << m.op->equivalentBySpec << "): " << m.id()
+                  << " by " << m.killer << ": " << m.message << "\n";
+        ok = false;
+      } else if (m.outcome == "killed" && equiv && equivalent.at(m.id()).rfind("either", 0) != 0) {
         std::cout << "declared equivalent but killed (remove it from " << equivalentFile << "): " << m.id() << "\n";
         ok = false;
       }
@@ -334,22 +347,24 @@ int main(int argc, char** argv) {
       const size_t n = s.killed + s.survived;
       return n ? 100.0 * s.killed / n : 100.0;
     };
-    std::cout << "\nmutation score (killed / (killed + survived), declared equivalents aside):\n";
+    std::cout << "\nmutation score per operator family (killed / (killed + survived), equivalents aside):\n";
     char line[256];
     for (const auto& [family, s] : families) {
-      std::snprintf(line, sizeof line, "  %-20s %4zu killed %4zu survived %4zu equivalent %4zu not exercised  %6.1f%%\n",
+      std::snprintf(line, sizeof line, "  %-22s %4zu killed %4zu survived %4zu equivalent %4zu not exercised  %6.1f%%\n",
                     family.c_str(), s.killed, s.survived, s.equivalent, s.unexercised, pct(s));
       std::cout << line;
     }
-    std::snprintf(line, sizeof line, "  %-20s %4zu killed %4zu survived %4zu equivalent %4zu not exercised  %6.1f%%\n",
+    std::snprintf(line, sizeof line, "  %-22s %4zu killed %4zu survived %4zu equivalent %4zu not exercised  %6.1f%%\n",
                   "overall", total.killed, total.survived, total.equivalent, total.unexercised, pct(total));
     std::cout << line;
     if (!survivors.empty()) std::cout << "survivors:\n";
     for (const Mutant* m : survivors) {
       auto it = equivalent.find(m->id());
-      std::cout << "  " << m->id() << (it == equivalent.end() ? "  (not explained)" : "  # equivalent: " + it->second)
-                << "\n";
-      if (it == equivalent.end()) ok = false;
+      if (!m->op->equivalentBySpec.empty())
+        std::cout << "  " << m->id() << "  # equivalent by specification: " << m->op->equivalentBySpec << "\n";
+      else
+        std::cout << "  " << m->id() << (it == equivalent.end() ? "  (not explained)" : "  # " + it->second) << "\n";
+      if (it == equivalent.end() && m->op->equivalentBySpec.empty()) ok = false;
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cout << mutants.size() << " mutants, " << cases.size() << " cases, " << invalid << " invalid, "
@@ -368,7 +383,9 @@ int main(int argc, char** argv) {
       for (const Mutant& m : mutants)
         j["mutants"].push_back({{"id", m.id()}, {"module", m.module}, {"family", m.op->family},
                                 {"operator", m.op->name}, {"site", m.site}, {"outcome", m.outcome},
-                                {"equivalent", equivalent.count(m.id()) ? equivalent.at(m.id()) : ""},
+                                {"equivalent", !m.op->equivalentBySpec.empty()
+                                                   ? "by specification: " + m.op->equivalentBySpec
+                                                   : equivalent.count(m.id()) ? equivalent.at(m.id()) : ""},
                                 {"killed_by", m.killer}, {"message", m.message}});
       for (const auto& [family, s] : families)
         j["families"][family] = {{"killed", s.killed}, {"survived", s.survived}, {"equivalent", s.equivalent},
