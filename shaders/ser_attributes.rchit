@@ -11,5 +11,5 @@ layout(location = 1) rayPayloadInEXT uint executePayload;
 void main() {
   const uint o = gl_LaunchIDEXT.x * kRowWords;
   ${READ_ATTR}
-  executePayload = 0xC0DE0000u | uint(gl_PrimitiveID);
+  executePayload = executePayload == 0u ? 0xC0DE0000u | uint(gl_PrimitiveID) : 0xD0D0D0D0u;  // 2nd run: wrong
 }

@@ -74,6 +74,9 @@ struct WidePayload {
 // The execute payload's type and location (framework/ser/probe.cpp: ProbeKey::otherPayload).
 #define ExecPayload ${EXEC_PAYLOAD}
 #define EXEC_LOCATION ${EXEC_LOCATION}
+// The tail the executed shader leaves: set once; a second execution of one object (a driver running an
+// execute twice) leaves 0xD0D0D0D0 instead, which no check accepts.
+uint executedTail(uint before, uint recordId) { return before == 0u ? 0x7A110000u | recordId : 0xD0D0D0D0u; }
 const uint PROBE = 1u;
 const uint CAPTURE = 2u;
 

@@ -20,6 +20,6 @@ void main() {
   } else {
     executions[i] = capturedMiss(recordId);
     payload.marker = 0xC0DE0000u | recordId;
-    payload.tail = 0x7A110000u | recordId;
+    payload.tail = executedTail(payload.tail, recordId);
   }
 }

@@ -22,6 +22,6 @@ void main() {
   } else {
     executions[i] = capturedHit(recordId, vec4(attribs, 0.0));
     payload.marker = 0xC0DE0000u | recordId;
-    payload.tail = 0x7A110000u | recordId;
+    payload.tail = executedTail(payload.tail, recordId);
   }
 }

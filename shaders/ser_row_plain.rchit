@@ -3,4 +3,5 @@
 // The row pipelines' closest-hit where only which shader ran matters: it marks the execute payload.
 layout(location = 1) rayPayloadInEXT uint executePayload;
 
-void main() { executePayload = 0xC0DE0000u | uint(gl_PrimitiveID); }
+// Set once: a second execution of the object leaves 0xD0D0D0D0.
+void main() { executePayload = executePayload == 0u ? 0xC0DE0000u | uint(gl_PrimitiveID) : 0xD0D0D0D0u; }

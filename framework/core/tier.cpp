@@ -23,8 +23,8 @@ bool oneOf(std::string_view s, const std::array<std::string_view, N>& set) {
   return std::find(set.begin(), set.end(), s) != set.end();
 }
 
-constexpr std::array<std::string_view, 4> kSmokeScenes = {"single_triangle", "multi_instance", "aabb_spheres",
-                                                          "misses"};
+constexpr std::array<std::string_view, 6> kSmokeScenes = {"single_triangle", "multi_instance", "aabb_spheres",
+                                                          "mixed_triangles_aabbs", "misses", "extreme_t_range"};
 
 bool isExtremeScene(std::string_view scene) {
   return scene.starts_with("extreme_") || scene.starts_with("degenerate") || scene.starts_with("grazing") ||

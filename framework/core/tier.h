@@ -1,6 +1,7 @@
 // Run tiers: how much of the case space a run takes, the trade between time and strength (README, "Tiers").
 // A tier is a property of the case name, so ser-suite, ser-mutate and a farm's shards agree on it:
-//   smoke    four scenes that between them have triangles, AABBs, instances with transforms and misses; the
+//   smoke    six scenes that between them have triangles, AABBs, both in one BLAS, instances with transforms,
+//            misses and t-range edges (the scenes ser-mutate's smoke tier runs in CI); the
 //            hit-object families only in ray generation; hint bit counts 0, 1, 16, 32; every small family.
 //   default  every scene and stage, but the extreme scenes (extreme_*, degenerate, grazing, watertight) only in
 //            ray generation (their numerics do not depend on the stage holding the hit object); hint bit

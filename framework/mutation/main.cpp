@@ -34,6 +34,7 @@
 #include "framework/core/case.h"
 #include "framework/core/filter.h"
 #include "framework/core/session.h"
+#include "framework/core/tier.h"
 #include "framework/mutation/mutator.h"
 #include "framework/shader/compiler.h"
 #include "framework/vk/instance.h"
@@ -49,6 +50,7 @@ struct Mutant {
   std::vector<uint32_t> spirv;  // the mutated module
   std::string outcome;          // killed, survived, not_exercised
   std::string killer, message;  // the case that killed it and the first line of its message
+  ser::Tier killerTier = ser::Tier::Full;  // the killer's tier: cases run smallest tier first
   std::string id() const { return module + "|" + op->id() + "|" + std::to_string(site); }
 };
 
@@ -170,6 +172,8 @@ int main(int argc, char** argv) {
   if (filter.empty()) filter = kTiers.at(tier).filter;
   if (modules.empty()) modules = kTiers.at(tier).modules;
 
+  // The tier also bounds the cases by ser::tierOf, as in ser-suite.
+  const ser::Tier caseTier = *ser::parseTier(tier);
   const auto start = std::chrono::steady_clock::now();
   const ser::CaseFilter caseFilter(filter), moduleFilter(modules);
   // Operator patterns are matched against "family:name", where names hold '-': split on ',' only.
@@ -197,7 +201,7 @@ int main(int argc, char** argv) {
       {
         ser::Session session(info);
         for (const ser::Case& c : ser::allCases()) {
-          if (!caseFilter.matches(c.name)) continue;
+          if (!caseFilter.matches(c.name) || !ser::inTier(c.name, caseTier)) continue;
           const ser::Result r = ser::runCase(session, c);
           if (r.status == ser::Status::Pass || r.status == ser::Status::QualityWarning)
             j["cases"].push_back(c.name);
@@ -224,6 +228,13 @@ int main(int argc, char** argv) {
         if (c.name == name.get<std::string>()) cases.push_back(&c);
     const auto seen = found["modules"].get<std::map<std::string, std::vector<uint32_t>>>();
     std::cout << cases.size() << " cases pass unmutated; " << seen.size() << " modules compiled\n";
+    // Smallest tier first, so that the first killer's tier is the smallest tier that kills the mutant (the
+    // per-tier scores below); within a tier, the reordering by past kills keeps the run short.
+    const auto byTier = [&] {
+      std::stable_sort(cases.begin(), cases.end(),
+                       [](const ser::Case* a, const ser::Case* b) { return ser::tierOf(a->name) < ser::tierOf(b->name); });
+    };
+    byTier();
     if (cases.empty()) {
       std::cerr << "ser-mutate: no selected case passes unmutated: nothing can kill a mutant\n";
       return 4;
@@ -304,7 +315,9 @@ int main(int argc, char** argv) {
       if (!m.killer.empty() && !keepGoing) {  // killers first for the next mutants
         auto it = std::find_if(cases.begin(), cases.end(), [&](const ser::Case* c) { return c->name == m.killer; });
         if (it != cases.end()) std::rotate(cases.begin(), it, it + 1);
+        byTier();
       }
+      if (!m.killer.empty()) m.killerTier = m.killer.front() == '(' ? ser::Tier::Smoke : ser::tierOf(m.killer);
       m.outcome = !m.killer.empty() ? "killed" : applied ? "survived" : "not_exercised";
       std::cout << "[" << i + 1 << "/" << mutants.size() << "] " << m.outcome << "  " << m.id()
                 << (m.killer.empty() ? "" : "  by " + m.killer) << "\n";
@@ -357,6 +370,20 @@ int main(int argc, char** argv) {
     std::snprintf(line, sizeof line, "  %-22s %4zu killed %4zu survived %4zu equivalent %4zu not exercised  %6.1f%%\n",
                   "overall", total.killed, total.survived, total.equivalent, total.unexercised, pct(total));
     std::cout << line;
+    // The trade (README, "Tiers"): of the mutants this run scores, those a smaller tier's cases kill.
+    std::map<ser::Tier, size_t> killedByTier;
+    for (ser::Tier t : {ser::Tier::Smoke, ser::Tier::Default, ser::Tier::Full})
+      if (t <= caseTier) killedByTier[t] = 0;
+    for (const Mutant& m : mutants)
+      if (m.outcome == "killed" && m.op->equivalentBySpec.empty())
+        for (ser::Tier t : {ser::Tier::Smoke, ser::Tier::Default, ser::Tier::Full})
+          if (m.killerTier <= t && t <= caseTier) ++killedByTier[t];
+    std::cout << "mutation score by tier of the cases (the same " << total.killed + total.survived << " scored mutants):\n";
+    for (const auto& [t, killed] : killedByTier) {
+      std::snprintf(line, sizeof line, "  %-22s %4zu killed  %6.1f%%\n", ser::tierName(t), killed,
+                    total.killed + total.survived ? 100.0 * killed / (total.killed + total.survived) : 100.0);
+      std::cout << line;
+    }
     if (!survivors.empty()) std::cout << "survivors:\n";
     for (const Mutant* m : survivors) {
       auto it = equivalent.find(m->id());
@@ -391,6 +418,8 @@ int main(int argc, char** argv) {
         j["families"][family] = {{"killed", s.killed}, {"survived", s.survived}, {"equivalent", s.equivalent},
                                  {"not_exercised", s.unexercised}, {"score", pct(s)}};
       j["score"] = pct(total);
+      for (const auto& [t, killed] : killedByTier)
+        j["score_by_tier"][ser::tierName(t)] = total.killed + total.survived ? 100.0 * killed / (total.killed + total.survived) : 100.0;
       std::ofstream out(json);
       out << j.dump(2) << "\n";
       if (!out) {

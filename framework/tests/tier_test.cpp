@@ -28,8 +28,10 @@ TEST(Tier, HitObjectFamiliesByStageAndScene) {
   EXPECT_EQ(tierOf("ser.nv.trace.instance_id.closest_hit.multi_instance"), Tier::Default);
   EXPECT_EQ(tierOf("ser.ext.record_miss.is_miss.miss.misses"), Tier::Default);
   EXPECT_EQ(tierOf("ser.nv.record_hit.hit_kind.raygen.facing_and_culling"), Tier::Default);
-  EXPECT_EQ(tierOf("ser.nv.trace.ray_t_max.raygen.extreme_t_range"), Tier::Default);
-  EXPECT_EQ(tierOf("ser.nv.trace.ray_t_max.closest_hit.extreme_t_range"), Tier::Full);
+  EXPECT_EQ(tierOf("ser.nv.trace.ray_t_max.raygen.extreme_t_range"), Tier::Smoke);
+  EXPECT_EQ(tierOf("ser.nv.trace.ray_t_max.closest_hit.extreme_t_range"), Tier::Default);
+  EXPECT_EQ(tierOf("ser.nv.trace.ray_t_max.raygen.extreme_values"), Tier::Default);
+  EXPECT_EQ(tierOf("ser.nv.trace.ray_t_max.closest_hit.extreme_values"), Tier::Full);
   EXPECT_EQ(tierOf("ser.ext.trace.attributes.miss.watertight_cube"), Tier::Full);
   EXPECT_EQ(tierOf("ser.ext.trace.attributes.closest_hit.grazing_rays"), Tier::Full);
 }
