@@ -18,7 +18,7 @@ expect() {  # expect NAME WANTED_STATUS PATTERN CMD...: runs CMD, checks its exi
 }
 names() { grep -oE '"name": ?"[a-z0-9_.]+"' "$1" | sed -E 's/.*"([a-z0-9_.]+)"$/\1/' | sort; }
 
-filter='core.*:ser.ext.query.*:ser.nv.query.*:ser.query.*'
+filter='core.smoke.*:ser.ext.query.*:ser.nv.query.*:ser.query.*'
 A=ser.ext.query.extension.spec_version        # fails every time
 B=ser.nv.query.extension.spec_version         # fails once, then passes: a flake
 C=core.smoke.single_triangle                  # passes, but the fails file says Fail

@@ -16,11 +16,11 @@ expect "unknown flag prints usage, exits 2" 2 "^usage: ser-suite \\[OPTIONS\\]" 
 expect "bad --validation value exits 2" 2 "--validation: maybe not in" "$suite" --validation=maybe
 expect "--list prints case names" 0 "^core\.smoke\.single_triangle$" "$suite" --list
 expect "--list honours --filter" 0 "^ser\.nv\.query\.property\.reordering_hint$" "$suite" --list --filter 'ser.nv.*'
-expect "negative filter removes cases" 4 "no case matches" "$suite" --list --filter 'core.*-core.smoke.*'
+expect "negative filter removes cases" 4 "no case matches" "$suite" --list --filter 'core.smoke.*-core.smoke.*'
 expect "a filter matching nothing says so, exits 4" 4 "no case matches --filter 'nothing.here'" "$suite" --filter nothing.here
 expect "bad --tier value exits 2" 2 "--tier: huge not in" "$suite" --tier huge
-expect "a full-tier case is outside the default tier" 4 "in tier default" "$suite" --list --filter 'ser.nv.trace.ray_t_max.closest_hit.extreme_t_range'
-expect "--tier full selects it" 0 "^ser\.nv\.trace\.ray_t_max\.closest_hit\.extreme_t_range$" "$suite" --list --tier full --filter 'ser.nv.trace.ray_t_max.*'
+expect "a full-tier case is outside the default tier" 4 "in tier default" "$suite" --list --filter 'ser.nv.trace.ray_t_max.closest_hit.extreme_values'
+expect "--tier full selects it" 0 "^ser\.nv\.trace\.ray_t_max\.closest_hit\.extreme_values$" "$suite" --list --tier full --filter 'ser.nv.trace.ray_t_max.*'
 expect "a run names its tier" 0 "^tier smoke: 4 of [0-9]* cases selected$" "$suite" --tier smoke --filter 'ser.nv.query.*'
 expect "--device naming no device exits 3" 3 "no Vulkan device matches --device 'no-such-gpu'" "$suite" --device no-such-gpu --filter 'core.*'
 expect "no driver at all exits 3" 3 "no Vulkan device" env VK_DRIVER_FILES=/nonexistent.json "$suite" --filter 'core.*'

@@ -18,7 +18,7 @@ check() {  # check NAME FILE PATTERN: FILE holds a line matching the extended re
 names() { grep -oE '"name": ?"[a-z0-9_.]+"' "$1" | sed -E 's/.*"([a-z0-9_.]+)"$/\1/' | sort; }
 
 # Cases whose results do not depend on work in progress elsewhere: the smoke test and the queries.
-filter='core.*:ser.ext.query.*:ser.nv.query.*:ser.query.*'
+filter='core.smoke.*:ser.ext.query.*:ser.nv.query.*:ser.query.*'
 "$suite" --list --filter "$filter" > "$tmp/selected"
 
 # --- fault injection: one batch for every case, so each fault must restart it --------------------------
