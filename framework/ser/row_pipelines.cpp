@@ -66,6 +66,15 @@ RowPipeline attributePipeline(std::optional<Dialect> d, const AttributeType& t) 
   return p;
 }
 
+RowPipeline positionsPipeline(std::optional<Dialect> d) {
+  RowPipeline p;
+  p.name = std::string("positions.") + (d ? dialectName(*d) : "core");
+  p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_positions.rgen", {{"DIALECT", d ? dialectMacro(*d) : "CORE"}}};
+  p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row.rmiss", {}};
+  p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_positions.rchit", {}};
+  return p;
+}
+
 RowPipeline sbtIndexPipeline(Dialect d) {
   RowPipeline p;
   p.name = std::string("sbt_index.") + dialectName(d);

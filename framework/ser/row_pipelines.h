@@ -1,6 +1,9 @@
 // The pipelines of the row-scene families (framework/ser/row.h) and what each leaves per ray:
 //   procedural attributes (ser.<d>.procedural_attributes.<type>): shaders/ser_attributes.*; words 0 state,
 //     1 primitive, 2 hit kind, 3 execute marker, 4.. the hit object's attributes, 16.. the closest-hit's.
+//   triangle vertex positions (ser.ext.triangle_vertex_positions.<where>, core.triangle_vertex_positions):
+//     shaders/ser_positions.*; words 0 state, 1 primitive, 3 execute marker, 4..12 the hit object's three
+//     vertices, 16..24 the closest-hit's gl_HitTriangleVertexPositionsEXT.
 //   SBT record index (ser.<d>.sbt_record_index.<value>): shaders/ser_sbt_index.rgen; words 0 state,
 //     1 SBT record index, 2 primitive, 3 instance.
 //   trace payload (ser.<d>.trace_payload.<check>): shaders/ser_trace_payload.*; words 0 state, 1-3 the
@@ -30,6 +33,8 @@ const std::vector<AttributeType>& attributeTypes();
 
 // No dialect: core ray tracing, traceRayEXT in place of the hit object (only the closest-hit words are written).
 RowPipeline attributePipeline(std::optional<Dialect> d, const AttributeType& t);
+// Triangle vertex positions (position fetch): EXT or, with no dialect, core ray tracing. NV has no getter.
+RowPipeline positionsPipeline(std::optional<Dialect> d);
 RowPipeline sbtIndexPipeline(Dialect d);
 RowPipeline tracePayloadPipeline(Dialect d);
 

@@ -20,6 +20,11 @@ TEST(RowCompile, EveryAttributeTypeInBothDialects) {
     for (const AttributeType& t : attributeTypes()) expectCompiles(attributePipeline(d, t));
 }
 
+TEST(RowCompile, TriangleVertexPositionsExtAndCore) {
+  expectCompiles(positionsPipeline(Dialect::Ext));
+  expectCompiles(positionsPipeline(std::nullopt));
+}
+
 TEST(RowCompile, SbtIndexAndTracePayloadInBothDialects) {
   for (Dialect d : {Dialect::Ext, Dialect::Nv}) {
     expectCompiles(sbtIndexPipeline(d));

@@ -92,6 +92,9 @@ SceneAccel::Built SceneAccel::build(const std::vector<VkAccelerationStructureGeo
   VkAccelerationStructureBuildGeometryInfoKHR info{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_GEOMETRY_INFO_KHR};
   info.type = type;
   info.flags = VK_BUILD_ACCELERATION_STRUCTURE_PREFER_FAST_TRACE_BIT_KHR;
+  // Position fetch reads the vertices back from the BLAS: allowed only where it was built for it.
+  if (type == VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR && device_.features().has(Feature::PositionFetch))
+    info.flags |= VK_BUILD_ACCELERATION_STRUCTURE_ALLOW_DATA_ACCESS_BIT_KHR;
   info.mode = VK_BUILD_ACCELERATION_STRUCTURE_MODE_BUILD_KHR;
   info.geometryCount = static_cast<uint32_t>(geometries.size());
   info.pGeometries = geometries.data();
