@@ -210,9 +210,12 @@ int main(int argc, char** argv) {
       return ser::kExitOk;
     }
 
-    std::cout << "tier " << ser::tierName(*theTier) << ": " << selected.size() << " of " << ser::allCases().size()
-              << " cases selected\n";
+    const auto printTier = [&] {
+      std::cout << "tier " << ser::tierName(*theTier) << ": " << selected.size() << " of " << ser::allCases().size()
+                << " cases selected\n";
+    };
     if (isolate) {
+      printTier();
       ser::IsolatedOptions o;
       o.supervisor.childCommand = {ser::selfExecutable(), "--child", "--device", device, "--validation", validation};
       o.supervisor.jobs = jobs;
@@ -234,7 +237,9 @@ int main(int argc, char** argv) {
     ser::Instance instance(mode);
     const ser::DeviceInfo& info = instance.select(device);
     std::cout << ser::formatDeviceReport(info);
-    std::cout << "  validation layer:     " << (instance.validationEnabled() ? "on" : "off") << "\n\n";
+    std::cout << "  validation layer:     " << (instance.validationEnabled() ? "on" : "off") << "\n";
+    printTier();
+    std::cout << "\n";
     std::cout.flush();
     ser::Report report(ser::deviceReportJson(info), instance.validationEnabled());
     {
