@@ -22,11 +22,7 @@ const char* activityModeName(ActivityMode m) {
 
 bool activityModeUsesSer(ActivityMode m) { return m != ActivityMode::Plain; }
 
-uint32_t activityHash(uint32_t v) {
-  const uint32_t s = v * 747796405u + 2891336453u;
-  const uint32_t w = ((s >> ((s >> 28u) + 4u)) ^ s) * 277803737u;
-  return (w >> 22u) ^ w;
-}
+uint32_t activityHash(uint32_t v) { return pcgHash(v); }  // shaders/ser_activity.glsl's hash
 
 uint32_t activityMaterial(uint32_t instance) { return activityHash(instance ^ 0xA5A5u) % kActivityMaterials; }
 
