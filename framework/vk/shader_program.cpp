@@ -1,11 +1,28 @@
 #include "framework/vk/shader_program.h"
 
+#include <cstdio>
+
+#include <xxhash.h>
+
 namespace ser {
+
+namespace {
+
+// A substitution as it appears in the module's name: short one-line values as they are, code (long or
+// multi-line) as a hash, so that names stay one line (mutant ids, --modules patterns, error messages).
+std::string shown(const std::string& value) {
+  if (value.size() <= 32 && value.find('\n') == std::string::npos) return value;
+  char hash[16];
+  std::snprintf(hash, sizeof hash, "#%08x", XXH32(value.data(), value.size(), 0));
+  return hash;
+}
+
+}  // namespace
 
 uint32_t addShader(RtPipelineDesc& desc, VkShaderStageFlagBits stage, const std::string& file,
                    const Substitutions& subs) {
   std::string name = file;
-  for (const auto& [k, v] : subs) name += (name == file ? " [" : ", ") + k + "=" + v;
+  for (const auto& [k, v] : subs) name += (name == file ? " [" : ", ") + k + "=" + shown(v);
   if (!subs.empty()) name += "]";
   return desc.add(stage, compileGlsl(instantiateFile(file, subs), stage, name));
 }

@@ -10,7 +10,7 @@
 namespace ser {
 
 // Compiles shaders/<file> instantiated with `subs` and adds it to `desc`; returns the module index.
-// The shader is named "<file>" (plus the substitutions) in error messages.
+// The module is named "<file> [KEY=value, ...]" (code values as a hash) in error messages and to ser-mutate.
 uint32_t addShader(RtPipelineDesc& desc, VkShaderStageFlagBits stage, const std::string& file,
                    const Substitutions& subs = {});
 
