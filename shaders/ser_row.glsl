@@ -17,5 +17,6 @@ uint rowWord(uint k, uint j, bool floatLane) {
   const uint w = pcgHash(k * 8u + j);
   return floatLane ? (w & 0x807FFFFFu) | 0x3F000000u : w;
 }
-vec3 rowOrigin(uint i) { return vec3(i < kRowPrimitives ? float(i) + 0.125 : -4.0, 0.125, 0.0); }
+const float kRowShift = 64.0;  // the instance's translation along x
+vec3 rowOrigin(uint i) { return vec3(i < kRowPrimitives ? kRowShift + float(i) + 0.125 : -4.0, 0.125, 0.0); }
 const vec3 kRowDirection = vec3(0.0, 0.0, 1.0);

@@ -30,12 +30,13 @@ Scene rowScene(RowGeometry geometry) {
   }
   s.blases.push_back(Blas{{g}});
   Instance in;
+  in.transform = Transform::translation({kRowShift, 0, 0});
   in.flags = kInstanceCullDisable;
   s.instances.push_back(in);
   s.hitGroups.push_back({});
   for (uint32_t i = 0; i < kRowRays; ++i) {
     Ray r;
-    r.origin = {rowRayHits(i) ? i + 0.125f : -4.0f, 0.125f, 0};
+    r.origin = {rowRayHits(i) ? kRowShift + i + 0.125f : -4.0f, 0.125f, 0};
     r.tMax = 100;
     s.rays.push_back(r);
   }

@@ -2,8 +2,10 @@
 // library scene does not vary (procedural attribute types, SBT record indices far beyond the table, a trace
 // payload written by any-hit). Everything about it is closed-form, so those families need no expected/ file:
 //   primitive k (k < kRowPrimitives) covers x in [k, k + 0.5], y in [0, 0.5] at z = 2: a box reaching to
-//   z = 2.5, or the triangle (k,0,2) (k+0.5,0,2) (k,0.5,2); ray k starts at (k + 0.125, 0.125, 0) along +z,
-//   with tMin 0 and tMax 100, and hits primitive k only; rays kRowPrimitives.. start at x = -4 and miss.
+//   z = 2.5, or the triangle (k,0,2) (k+0.5,0,2) (k,0.5,2), in object space; the one instance moves it by
+//   kRowShift along x (so object and world space differ, exactly); ray k starts at (kRowShift + k + 0.125,
+//   0.125, 0) along +z, with tMin 0 and tMax 100, and hits primitive k only; rays kRowPrimitives.. start at
+//   x = -4 and miss.
 // Shaders: shaders/ser_row.glsl (bindings 0 TLAS, 1 kRowWords words per ray, 2 control words).
 #pragma once
 
@@ -21,6 +23,7 @@ namespace ser {
 class Session;
 
 inline constexpr uint32_t kRowPrimitives = 16, kRowRays = 18, kRowWords = 32, kRowControlWords = 8;
+inline constexpr float kRowShift = 64;
 
 enum class RowGeometry { Boxes, OpaqueTriangles, NonOpaqueTriangles };
 Scene rowScene(RowGeometry geometry);

@@ -46,7 +46,7 @@ TEST(RowScene, RayKStartsInsidePrimitiveK) {
     ASSERT_EQ(s.rays.size(), kRowRays);
     ASSERT_EQ(s.blases[0].geometries[0].primitiveCount(), kRowPrimitives);
     for (uint32_t k = 0; k < kRowPrimitives; ++k) {
-      const float x = s.rays[k].origin.x - k, y = s.rays[k].origin.y;
+      const float x = s.rays[k].origin.x - kRowShift - k, y = s.rays[k].origin.y;
       EXPECT_TRUE(x > 0 && y > 0 && x + y < 0.5f) << k;  // inside the triangle, hence inside the box
     }
     for (uint32_t i = kRowPrimitives; i < kRowRays; ++i) EXPECT_LT(s.rays[i].origin.x, 0.0f);
