@@ -1,5 +1,7 @@
 #include "runner/fault_inject.h"
 
+#include "runner/gtest_adapter.h"
+
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -59,7 +61,9 @@ Case withFault(const Case& c, Fault fault, int attempt) {
         std::abort();
       case Fault::Hang:
         std::fprintf(stderr, "fault injection: hanging in %s\n", name.c_str());
-        for (;;) std::this_thread::sleep_for(std::chrono::hours(1));
+        // Forever, unless the single-process run is asked to stop (then the case is not reported).
+        while (!stopSignal()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        return Result::fail("interrupted");
       case Fault::DeviceLost:
         throw VulkanError("vkQueueSubmit returned VK_ERROR_DEVICE_LOST (fault injection)", VK_ERROR_DEVICE_LOST);
       case Fault::Fail: return Result::fail("fault injection: fail");

@@ -1,5 +1,6 @@
 #include "runner/gtest_adapter.h"
 
+#include <csignal>
 #include <chrono>
 #include <deque>
 #include <map>
@@ -14,6 +15,8 @@ namespace ser {
 
 namespace {
 
+volatile std::sig_atomic_t gStopSignal = 0;
+
 // The case's own result, handed from the test body to the listener.
 std::map<std::string, Result>& results() {
   static std::map<std::string, Result> r;
@@ -24,7 +27,9 @@ class CaseTest : public testing::Test {
  public:
   CaseTest(Session& session, const Case& c) : session_(session), case_(c) {}
   void TestBody() override {
+    if (stopSignal()) GTEST_SKIP() << "interrupted";  // not reported (SinkListener)
     Result r = runCase(session_, case_);
+    if (stopSignal() && r.status == Status::Fail && r.message == "interrupted") return;  // a stopped hang
     results()[case_.name] = r;
     switch (r.status) {
       case Status::Pass: break;
@@ -53,6 +58,7 @@ class SinkListener : public testing::EmptyTestEventListener {
     record.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     record.name = std::string(info.test_suite_name()) + "." + info.name();
     auto it = results().find(record.name);
+    if (it == results().end() && stopSignal()) return;  // never ran: the run was asked to stop
     if (it != results().end()) record.result = it->second;
     // A failure GoogleTest saw that the case did not report (an assertion in case code) still fails it.
     if (info.result()->Failed() && !isFailure(record.result.status)) {
@@ -73,6 +79,15 @@ class SinkListener : public testing::EmptyTestEventListener {
 };
 
 }  // namespace
+
+void installStopHandlers() {
+  struct sigaction sa {};
+  sa.sa_handler = [](int sig) { gStopSignal = sig; };
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGTERM, SIGINT}) sigaction(sig, &sa, nullptr);
+}
+
+int stopSignal() { return gStopSignal; }
 
 void runWithGoogleTest(Session& session, const std::vector<const Case*>& cases, CaseSink& sink,
                        const std::vector<FaultRule>& faults, int attempt) {

@@ -21,6 +21,11 @@ class CaseSink {
   virtual void finished(const CaseRecord& record) = 0;
 };
 
+// Stopping early (single-process mode): after SIGTERM or SIGINT the case running ends as it will, the
+// cases after it are not run and not reported, and the caller writes the results of those that ended.
+void installStopHandlers();
+int stopSignal();  // the signal that asked to stop, or 0
+
 // `faults` (fault_inject.h) replace the matching cases; `attempt` is 0 except in the runner's retries.
 void runWithGoogleTest(Session& session, const std::vector<const Case*>& cases, CaseSink& sink,
                        const std::vector<FaultRule>& faults = {}, int attempt = 0);

@@ -245,11 +245,18 @@ int main(int argc, char** argv) {
     {
       ser::Session session(info);  // its devices go before the instance does
       PrintingSink sink(report);
+      ser::installStopHandlers();  // a SIGTERM (a CI job's time limit) still gets the results written
       ser::runWithGoogleTest(session, selected, sink, faults);
     }
     if (measure) report.printErrors(std::cout);
     report.setValidationErrors(ser::ValidationLog::get().totalErrors());
-    return finish(report, baseline, baselineGiven, false, outputs);
+    const int status = finish(report, baseline, baselineGiven, false, outputs);
+    if (const int sig = ser::stopSignal()) {
+      std::cerr << "ser-suite: stopped by signal " << sig << ": the cases after the one running then were not run; "
+                << "the results of those that ended are written\n";
+      return 128 + sig;
+    }
+    return status;
   } catch (const ser::NoDeviceError& e) {
     std::cerr << "ser-suite: no Vulkan device: " << e.what() << "\n";
     return ser::kExitNoDevice;

@@ -137,7 +137,10 @@ std::string constructCode(Construct c) {
     case Construct::RecordEmpty: return "hoRecordEmpty(h);";
     case Construct::RecordHit:
     case Construct::RecordHitWithIndex: {
-      const std::string sbt = c == Construct::RecordHit ? "r.sbtOffset, r.sbtStride" : "hit.sbtRecordIndex";
+      // Record-hit gets the low 4 bits of the ray's SBT offset and stride: traceRayEXT must ignore the bits
+      // above (the trace families check that), but whether record-hit must is not written down, and the
+      // unmasked values (sbt_indexing: 0x12/0x21, 0xF3/0x30) hung the H100 in closest-hit (README, issues).
+      const std::string sbt = c == Construct::RecordHit ? "r.sbtOffset & 0xFu, r.sbtStride & 0xFu" : "hit.sbtRecordIndex";
       const std::string fn = c == Construct::RecordHit ? "hoRecordHit" : "hoRecordHitWithIndex";
       const std::string args = "(h, tlas, hit.instanceId, hit.primitiveId, hit.geometryIndex, hit.hitKind, " + sbt +
                                ", r.origin, r.tMin, r.direction, hit.t, ";

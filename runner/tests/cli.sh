@@ -36,4 +36,16 @@ if grep -q '"name": "core.smoke.single_triangle"' "$json" && grep -q '"status": 
   echo "FAIL --json: unexpected content"; cat "$json"; fails=$((fails + 1)); fi
 rm -f "$json"
 
+# SIGTERM (a CI job's time limit) in single-process mode: the case running ends, the rest are not run, and the
+# results of those that ended are written; exit 128 + 15. A hanging case (fault injection) stands in for a
+# long run, so that the signal surely comes while a case runs.
+json=$(mktemp)
+expect "SIGTERM writes the results so far, exits 143" 143 "stopped by signal 15" \
+  env SER_FAULT_INJECT='scene.misses=hang' timeout --preserve-status -s TERM 5 \
+  "$suite" --filter 'core.smoke.*:scene.misses:scene.multi_instance' --json "$json"
+if grep -q '"name": "core.smoke.single_triangle"' "$json" && ! grep -q 'scene.multi_instance\|scene.misses' "$json"; then
+  echo "ok   SIGTERM: the JSON holds the case that ended and none after"; else
+  echo "FAIL SIGTERM: unexpected JSON"; cat "$json"; fails=$((fails + 1)); fi
+rm -f "$json"
+
 [ "$fails" = 0 ] || { echo "$fails check(s) failed"; exit 1; }
