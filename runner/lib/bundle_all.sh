@@ -1,0 +1,29 @@
+#!/bin/sh
+# all OUTDIR: everything a device run of the bundle measures, in one go, for machines whose time is scarce
+# (the H100 of README, "Drivers the suite has run on"). Steps, each with its own time cap (seconds, from the
+# environment) and its log in OUTDIR: a start-up probe (one case: what a run costs before its cases), the
+# suite (--tier full, validation on, --measure, JSON), the benchmark, the NV mutation run, and the isolating
+# mode on the smoke tier. A step stopped by its cap still writes what it has: ser-suite handles SIGTERM by
+# writing the results of the cases that ended, ser-mutate prints each mutant as it ends.
+# Caps: ALL_STARTUP (30), ALL_SUITE (300), ALL_BENCH (60), ALL_MUTATE (300), ALL_ISOLATE (60); 0 skips a step.
+# ALL_TIER (full) and ALL_MUTATE_TIER (full) pick the tiers, ALL_FILTER (*) narrows the suite.
+here=$(cd "$(dirname "$0")" && pwd)
+out=${1:?usage: all OUTDIR}
+mkdir -p "$out"
+step() {  # step NAME CAP COMMAND...
+  name=$1 cap=$2; shift 2
+  [ "$cap" = 0 ] && return
+  start=$(date +%s)
+  timeout -k 10 "$cap" "$@" > "$out/$name.log" 2>&1
+  echo "== $name: exit $?, $(( $(date +%s) - start )) s (cap $cap s)"
+  grep -E "^(Fail|Crash|Timeout) " "$out/$name.log" | head -40
+  tail -n "${ALL_TAIL:-15}" "$out/$name.log"
+}
+step startup "${ALL_STARTUP:-30}" "$here/run" --filter 'core.smoke.*' --validation=on
+step suite "${ALL_SUITE:-300}" "$here/run" --tier "${ALL_TIER:-full}" --filter "${ALL_FILTER:-*}" --validation=on \
+  --measure --json "$out/suite.json"
+step bench "${ALL_BENCH:-60}" "$here/bench" --json "$out/bench.json"
+step mutate "${ALL_MUTATE:-300}" "$here/mutate" --tier "${ALL_MUTATE_TIER:-full}" --filter 'ser.nv.*' \
+  --modules '*DIALECT=NV*' --timeout 20 --json "$out/mutate.json"
+step isolate "${ALL_ISOLATE:-60}" "$here/run" --tier smoke --jobs 4 --validation=on --results "$out/isolate.jsonl" \
+  --json "$out/isolate.json"
