@@ -21,3 +21,8 @@ add_test(NAME mutation/scene_capture_smoke
     --equivalent ${CMAKE_CURRENT_SOURCE_DIR}/smoke_survivors.txt --json ${PROJECT_BINARY_DIR}/mutation-smoke.json)
 set_tests_properties(mutation/scene_capture_smoke PROPERTIES TIMEOUT 300
   ENVIRONMENT "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json")
+
+# Stopped by SIGTERM, ser-mutate still prints and writes the scores of the mutants that ran.
+add_test(NAME mutation/sigterm_writes_scores COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sigterm_test.sh $<TARGET_FILE:ser-mutate>)
+set_tests_properties(mutation/sigterm_writes_scores PROPERTIES TIMEOUT 60
+  ENVIRONMENT "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json")

@@ -14,6 +14,8 @@
 // never makes one, so forking is safe): a mutant that crashes the driver (an index swapped into a buffer
 // address) or hangs it is killed by the case that was running (Crash, or Timeout after --timeout s).
 #include <signal.h>
+
+#include <csignal>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -68,6 +70,8 @@ const std::map<std::string, Tier> kTiers = {
     {"default", {"scene.*:ser.*", "*"}},
     {"full", {"*", "*"}},
 };
+
+volatile std::sig_atomic_t gStopSignal = 0;
 
 std::string firstLine(const std::string& s) { return s.substr(0, s.find('\n')); }
 
@@ -271,8 +275,19 @@ int main(int argc, char** argv) {
     }
 
     // 3. Runs.
+    // SIGTERM or SIGINT (a job's time limit): the mutant running ends, the rest are not run, and the scores
+    // of those that ran are printed and written.
+    struct sigaction stop {};
+    stop.sa_handler = [](int sig) { gStopSignal = sig; };
+    stop.sa_flags = SA_RESTART;
+    sigemptyset(&stop.sa_mask);
+    for (int sig : {SIGTERM, SIGINT}) sigaction(sig, &stop, nullptr);
     for (size_t i = 0; i < mutants.size(); ++i) {
       Mutant& m = mutants[i];
+      if (gStopSignal) {
+        m.outcome = "not_run";
+        continue;
+      }
       // The child reports "case NAME" before each case, "killed NAME\tWHY" and "applied N" at the end.
       const auto [report, status] = inChild([&](std::ostream& out) {
         alarm(timeout);  // a hang ends the child with SIGALRM: a Timeout
@@ -337,6 +352,7 @@ int main(int argc, char** argv) {
       const bool bySpec = !m.op->equivalentBySpec.empty();
       const bool equiv = bySpec || equivalent.count(m.id()) > 0;
       for (Score* s : {&families[m.op->family], &total}) {
+        if (m.outcome == "not_run") continue;
         if (m.outcome == "not_exercised") ++s->unexercised;
         else if (bySpec) ++s->equivalent;  // killed or not: no score (a kill is a finding, below)
         else if (m.outcome == "killed") ++s->killed;
@@ -354,7 +370,7 @@ int main(int argc, char** argv) {
         std::cout << "declared equivalent but killed (remove it from " << equivalentFile << "): " << m.id() << "\n";
         ok = false;
       }
-      if (m.outcome == "not_exercised") ok = false;
+      if (m.outcome == "not_exercised" || m.outcome == "not_run") ok = false;
     }
     const auto pct = [](const Score& s) {
       const size_t n = s.killed + s.survived;
@@ -394,6 +410,11 @@ int main(int argc, char** argv) {
       if (it == equivalent.end() && m->op->equivalentBySpec.empty()) ok = false;
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (gStopSignal) {
+      const size_t notRun = std::count_if(mutants.begin(), mutants.end(), [](const Mutant& m) { return m.outcome == "not_run"; });
+      std::cout << "stopped by signal " << gStopSignal << ": " << notRun << " mutants not run (the scores above are of the "
+                << mutants.size() - notRun << " that ran)\n";
+    }
     std::cout << mutants.size() << " mutants, " << cases.size() << " cases, " << invalid << " invalid, "
               << static_cast<int>(seconds + 0.5) << " s\n";
 
@@ -427,6 +448,7 @@ int main(int argc, char** argv) {
         return 5;
       }
     }
+    if (gStopSignal) return 128 + gStopSignal;
     return expectKilled && !ok ? 1 : 0;
   } catch (const ser::NoDeviceError& e) {
     std::cerr << "ser-mutate: no Vulkan device: " << e.what() << "\n";

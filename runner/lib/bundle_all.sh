@@ -4,7 +4,8 @@
 # environment) and its log in OUTDIR: a start-up probe (one case: what a run costs before its cases), the
 # suite (--tier full, validation on, --measure, JSON), the benchmark, the NV mutation run, and the isolating
 # mode on the smoke tier. A step stopped by its cap still writes what it has: ser-suite handles SIGTERM by
-# writing the results of the cases that ended, ser-mutate prints each mutant as it ends.
+# writing the results of the cases that ended, ser-mutate by printing and writing the scores of the mutants
+# that ran (the one running is given 30 s to end before SIGKILL).
 # Caps: ALL_STARTUP (30), ALL_SUITE (300), ALL_BENCH (60), ALL_MUTATE (300), ALL_ISOLATE (60); 0 skips a step.
 # ALL_TIER (full) and ALL_MUTATE_TIER (full) pick the tiers, ALL_FILTER (*) narrows the suite.
 here=$(cd "$(dirname "$0")" && pwd)
@@ -14,7 +15,7 @@ step() {  # step NAME CAP COMMAND...
   name=$1 cap=$2; shift 2
   [ "$cap" = 0 ] && return
   start=$(date +%s)
-  timeout -k 10 "$cap" "$@" > "$out/$name.log" 2>&1
+  timeout -k 30 "$cap" "$@" > "$out/$name.log" 2>&1
   echo "== $name: exit $?, $(( $(date +%s) - start )) s (cap $cap s)"
   grep -E "^(Fail|Crash|Timeout) " "$out/$name.log" | head -40
   tail -n "${ALL_TAIL:-15}" "$out/$name.log"
