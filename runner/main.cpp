@@ -109,6 +109,9 @@ int main(int argc, char** argv) {
   app.add_option("--json", outputs.json, "write the results (device report, cases, summary) to this file");
   app.add_option("--junit", outputs.junit, "write JUnit XML results to this file");
   app.add_option("--html", outputs.html, "write an HTML report, DIR/index.html")->type_name("DIR");
+  unsigned gpuTimeoutSeconds = 0;
+  app.add_option("--gpu-timeout", gpuTimeoutSeconds, "seconds a GPU submission may take before its case is a Timeout (default 60)")
+      ->check(CLI::Range(1u, 3600u));
   app.add_flag("--measure", measure, "print the largest error observed per float field, next to its tolerance");
   app.add_option("--validation", validation, "Khronos validation layer: on (required), off, auto (if present)")
       ->check(CLI::IsMember({"on", "off", "auto"}));
@@ -148,6 +151,8 @@ int main(int argc, char** argv) {
     return ser::kExitUsage;
   }
   isolate = isolate || isolation->count_all() > 0;
+  // Through the environment, so that the isolating mode's children take it too (framework/vk/device.h).
+  if (gpuTimeoutSeconds) setenv("SER_GPU_TIMEOUT_MS", std::to_string(gpuTimeoutSeconds * 1000).c_str(), 1);
   const auto mode = validation == "on"    ? ser::ValidationMode::Required
                     : validation == "off" ? ser::ValidationMode::Off
                                           : ser::ValidationMode::Auto;

@@ -1,5 +1,7 @@
 #include "framework/vk/device.h"
 
+#include <cstdlib>
+
 #include <set>
 #include <string>
 #include <vector>
@@ -7,6 +9,15 @@
 #include "framework/vk/check.h"
 
 namespace ser {
+
+std::chrono::milliseconds gpuTimeout() {
+  static const std::chrono::milliseconds t = [] {
+    const char* v = std::getenv("SER_GPU_TIMEOUT_MS");
+    const long ms = v ? std::strtol(v, nullptr, 10) : 0;
+    return std::chrono::milliseconds(ms > 0 ? ms : 60000);
+  }();
+  return t;
+}
 
 namespace {
 
@@ -132,6 +143,7 @@ void Device::submit(const std::function<void(VkCommandBuffer)>& record, std::chr
   submit.pCommandBuffers = &cmd;
   SER_VK(vkResetFences(device_, 1, &fence_));
   SER_VK(vkQueueSubmit(queue_, 1, &submit, fence_));
+  if (timeout.count() == 0) timeout = gpuTimeout();
   VkResult r = vkWaitForFences(device_, 1, &fence_, VK_TRUE,
                                static_cast<uint64_t>(std::chrono::nanoseconds(timeout).count()));
   if (r == VK_TIMEOUT)

@@ -18,6 +18,10 @@ struct GpuTimeoutError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// How long a submission may take before it is a Timeout: $SER_GPU_TIMEOUT_MS, else 60 s. A hang costs a
+// device run this much (ser-suite --gpu-timeout sets it, for the isolating mode's children too).
+std::chrono::milliseconds gpuTimeout();
+
 class Device {
  public:
   // Throws NotSupportedError when the device lacks a feature of `features`.
@@ -34,9 +38,10 @@ class Device {
   // Index of a memory type allowed by `typeBits` with `flags`; throws if there is none.
   uint32_t memoryType(uint32_t typeBits, VkMemoryPropertyFlags flags) const;
 
-  // Records with `record` into a fresh command buffer, submits it and waits for it.
+  // Records with `record` into a fresh command buffer, submits it and waits for it, at most `timeout`
+  // (0: gpuTimeout()), then throws GpuTimeoutError.
   void submit(const std::function<void(VkCommandBuffer)>& record,
-              std::chrono::milliseconds timeout = std::chrono::seconds(60));
+              std::chrono::milliseconds timeout = std::chrono::milliseconds(0));
 
  private:
   const DeviceInfo& info_;

@@ -9,6 +9,9 @@
 # Caps: ALL_STARTUP (30), ALL_SUITE (300), ALL_BENCH (60), ALL_MUTATE (300), ALL_ISOLATE (60); 0 skips a step.
 # ALL_TIER (full) and ALL_MUTATE_TIER (full) pick the tiers, ALL_FILTER (*) narrows the suite.
 here=$(cd "$(dirname "$0")" && pwd)
+# A hang costs a device visit the whole GPU timeout: 10 s here (the longest dispatch seen on the H100 is
+# far below 1 s) instead of the default 60.
+export SER_GPU_TIMEOUT_MS="${SER_GPU_TIMEOUT_MS:-10000}"
 out=${1:?usage: all OUTDIR}
 mkdir -p "$out"
 step() {  # step NAME CAP COMMAND...

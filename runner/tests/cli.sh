@@ -18,6 +18,8 @@ expect "--list prints case names" 0 "^core\.smoke\.single_triangle$" "$suite" --
 expect "--list honours --filter" 0 "^ser\.nv\.query\.property\.reordering_hint$" "$suite" --list --filter 'ser.nv.*'
 expect "negative filter removes cases" 4 "no case matches" "$suite" --list --filter 'core.smoke.*-core.smoke.*'
 expect "a filter matching nothing says so, exits 4" 4 "no case matches --filter 'nothing.here'" "$suite" --filter nothing.here
+expect "bad --gpu-timeout value exits 2" 2 "--gpu-timeout: Value 0 not in range" "$suite" --gpu-timeout 0
+expect "--gpu-timeout in range runs" 0 "^1 passed" "$suite" --gpu-timeout 5 --filter 'core.smoke.*'
 expect "bad --tier value exits 2" 2 "--tier: huge not in" "$suite" --tier huge
 expect "a full-tier case is outside the default tier" 4 "in tier default" "$suite" --list --filter 'ser.nv.trace.ray_t_max.closest_hit.extreme_values'
 expect "--tier full selects it" 0 "^ser\.nv\.trace\.ray_t_max\.closest_hit\.extreme_values$" "$suite" --list --tier full --filter 'ser.nv.trace.ray_t_max.*'
