@@ -2,7 +2,8 @@
 // (counting itself, leaving its primitive; accepting even primitives, ignoring odd ones) over the non-opaque
 // row. After the trace the payload holds exactly what any-hit wrote, once per ray, also where it ignored the
 // candidate; the execute, with a payload of another type and location, reaches the right shader and leaves
-// the trace payload alone. Closed-form expected values (framework/ser/row.h).
+// the trace payload alone. Closed-form expected values (framework/ser/row.h). core.trace_payload.*: the same
+// through traceRayEXT, on any device.
 #include <functional>
 
 #include "framework/compare/expectations.h"
@@ -39,19 +40,32 @@ const std::pair<const char*, Check> kChecks[] = {
      }},
 };
 
+Case makeCase(std::string name, std::optional<Dialect> d, const Check& check) {
+  FeatureSet f{Feature::RayTracingPipeline};
+  if (d) f.add(dialectFeature(*d));
+  return {std::move(name), f, nullptr, [d, f, &check](Session& s) {
+            const auto& w = runRow(s, f, tracePayloadPipeline(d), RowGeometry::NonOpaqueTriangles, {});
+            Expectations e("ray");
+            for (uint32_t i = 0; i < kRowRays; ++i) check(&w[i * kRowWords], i, e);
+            return e.result();
+          }};
+}
+
+// The core twin's closest-hit or miss marks the payload itself (word 5).
+const Check kCoreMarker = [](const uint32_t* r, uint32_t i, Expectations& e) {
+  e.equalHex(i, "payload marker of the closest-hit or miss that ran", accepted(i) ? kRowHitMarker | i : kRowMissMarker, r[5]);
+};
+
 std::vector<Case> tracePayloadFamily() {
   std::vector<Case> cases;
   for (Dialect d : {Dialect::Ext, Dialect::Nv})
-    for (const auto& [name, check] : kChecks) {
-      const FeatureSet f{Feature::RayTracingPipeline, dialectFeature(d)};
-      cases.push_back({std::string("ser.") + dialectName(d) + ".trace_payload." + name, f, nullptr,
-                       [d, f, &check](Session& s) {
-                         const auto& w = runRow(s, f, tracePayloadPipeline(d), RowGeometry::NonOpaqueTriangles, {});
-                         Expectations e("ray");
-                         for (uint32_t i = 0; i < kRowRays; ++i) check(&w[i * kRowWords], i, e);
-                         return e.result();
-                       }});
-    }
+    for (const auto& [name, check] : kChecks)
+      cases.push_back(makeCase(std::string("ser.") + dialectName(d) + ".trace_payload." + name, d, check));
+  // core.trace_payload.*: the same any-hit under traceRayEXT, so lavapipe checks the row, the any-hit
+  // semantics (one invocation, writes kept where it ignores) and the expected words.
+  cases.push_back(makeCase("core.trace_payload.written_by_any_hit", std::nullopt, kChecks[0].second));
+  cases.push_back(makeCase("core.trace_payload.state_after_any_hit", std::nullopt, kChecks[1].second));
+  cases.push_back(makeCase("core.trace_payload.closest_hit_or_miss", std::nullopt, kCoreMarker));
   return cases;
 }
 

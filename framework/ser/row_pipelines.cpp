@@ -84,12 +84,18 @@ RowPipeline sbtIndexPipeline(Dialect d) {
   return p;
 }
 
-RowPipeline tracePayloadPipeline(Dialect d) {
+RowPipeline tracePayloadPipeline(std::optional<Dialect> d) {
   RowPipeline p;
-  p.name = std::string("trace_payload.") + dialectName(d);
-  p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_trace_payload.rgen", {{"DIALECT", dialectMacro(d)}}};
-  p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row.rmiss", {}};
-  p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_row_plain.rchit", {}};
+  p.name = std::string("trace_payload.") + (d ? dialectName(*d) : "core");
+  if (d) {
+    p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_trace_payload.rgen", {{"DIALECT", dialectMacro(*d)}}};
+    p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row.rmiss", {}};
+    p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_row_plain.rchit", {}};
+  } else {
+    p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_trace_payload_core.rgen", {}};
+    p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_trace_payload_core.rmiss", {}};
+    p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_trace_payload_core.rchit", {}};
+  }
   p.anyHit = ProbeShader{VK_SHADER_STAGE_ANY_HIT_BIT_KHR, "ser_trace_payload.rahit", {}};
   return p;
 }

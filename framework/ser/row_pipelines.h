@@ -36,7 +36,8 @@ RowPipeline attributePipeline(std::optional<Dialect> d, const AttributeType& t);
 // Triangle vertex positions (position fetch): EXT or, with no dialect, core ray tracing. NV has no getter.
 RowPipeline positionsPipeline(std::optional<Dialect> d);
 RowPipeline sbtIndexPipeline(Dialect d);
-RowPipeline tracePayloadPipeline(Dialect d);
+// No dialect: the core twin (traceRayEXT; the closest-hit or miss marks the payload: word 5).
+RowPipeline tracePayloadPipeline(std::optional<Dialect> d);
 
 inline constexpr uint32_t kRowHitKind = 7, kRowMissMarker = 0x3155, kRowHitMarker = 0xC0DE0000;
 

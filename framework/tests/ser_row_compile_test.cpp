@@ -30,6 +30,7 @@ TEST(RowCompile, SbtIndexAndTracePayloadInBothDialects) {
     expectCompiles(sbtIndexPipeline(d));
     expectCompiles(tracePayloadPipeline(d));
   }
+  expectCompiles(tracePayloadPipeline(std::nullopt));
 }
 
 TEST(RowScene, EveryTypeFitsTheMinimumAttributeSizeAndNamesAreUnique) {
