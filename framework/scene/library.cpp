@@ -199,23 +199,35 @@ Scene aabbSpheres() {
   return s;
 }
 
-// A triangle instance and a transformed AABB instance in one TLAS, with their own SBT record offsets
-// (the procedural hit group is record 1); SkipTriangles and SkipAABBs select one of them.
+// A triangle instance and two AABB instances of one two-geometry BLAS in one TLAS, with their own SBT record
+// offsets (the procedural hit groups are records 1 and 2, one per geometry); SkipTriangles and SkipAABBs
+// select one kind. Boxes of different sizes in different geometries and instances, and custom indices that
+// differ from instance ids, so that an intersection shader looking its box up by the wrong index (instance
+// id, custom index, geometry index) intersects another sphere.
 Scene mixed() {
   Scene s;
   s.name = "mixed_triangles_aabbs";
   s.blases.push_back({{quad(0)}});
-  s.blases.push_back({{Geometry{Aabbs{{{{0, 0, -0.5f}, {1, 1, 0.5f}}}}, true}}});
+  s.blases.push_back({{Geometry{Aabbs{{{{0, 0, -0.5f}, {1, 1, 0.5f}}}}, true},
+                       Geometry{Aabbs{{{{1.25f, 0, -0.3f}, {1.85f, 0.6f, 0.3f}}, {{0, 1.25f, -0.25f}, {0.5f, 1.75f, 0.25f}}}}, true}}});
   Instance tri;
   Instance box;
   box.blas = 1;
   box.sbtOffset = 1;
   box.transform = Transform::scale({1.5f, 1.5f, 1.5f}).then(Transform::translation({0.25f, 0.25f, 1}));
   box.customIndex = 7;
-  s.instances = {tri, box};
-  s.hitGroups = {{}, {AnyHit::None, IntersectionProgram::Sphere}};
+  Instance box2 = box;
+  box2.transform = Transform::translation({4, 3, 1});
+  box2.customIndex = 3;
+  s.instances = {tri, box, box2};
+  s.hitGroups = {{}, {AnyHit::None, IntersectionProgram::Sphere}, {AnyHit::None, IntersectionProgram::Sphere}};
   const std::vector<Ray> grid = downGrid(8, -0.2f, 2.0f);
   for (uint32_t flags : {0u, uint32_t(kRaySkipTriangles), uint32_t(kRaySkipAabbs)}) append(s.rays, withFlags(grid, flags));
+  // The second AABB instance: its three spheres (x 4..5.85, y 3..4.75).
+  for (Ray r : downGrid(8, 0, 2.0f)) {
+    r.origin += glm::vec3(3.9f, 2.9f, 0);
+    s.rays.push_back(r);
+  }
   return s;
 }
 
