@@ -14,7 +14,8 @@ namespace {
 Result checkAttributes(Session& s, std::optional<Dialect> d, const AttributeType& t, bool executed) {
   FeatureSet f{Feature::RayTracingPipeline};
   if (d) f.add(dialectFeature(*d));
-  const std::vector<uint32_t>& w = runRow(s, f, attributePipeline(d, t), RowGeometry::Boxes, {});
+  const RowPipeline pipeline = attributePipeline(d, t);
+  const std::vector<uint32_t> w = runRow(s, f, pipeline, RowGeometry::Boxes, {});
   Expectations e("ray");
   for (uint32_t i = 0; i < kRowRays; ++i) {
     const uint32_t* r = &w[i * kRowWords];

@@ -17,7 +17,8 @@ Result checkPositions(Session& s, std::optional<Dialect> d, bool executed) {
   FeatureSet f{Feature::RayTracingPipeline, Feature::PositionFetch};
   if (d) f.add(dialectFeature(*d));
   const Scene row = rowScene(RowGeometry::OpaqueTriangles);
-  const std::vector<uint32_t>& w = runRow(s, f, positionsPipeline(d), RowGeometry::OpaqueTriangles, {});
+  const RowPipeline pipeline = positionsPipeline(d);
+  const std::vector<uint32_t> w = runRow(s, f, pipeline, RowGeometry::OpaqueTriangles, {});
   Expectations e("ray");
   for (uint32_t i = 0; i < kRowRays; ++i) {
     const uint32_t* r = &w[i * kRowWords];

@@ -28,7 +28,8 @@ Result checkIndex(Session& s, Dialect d, const IndexValue& v) {
   uint32_t first = v.first;
   if (v.deviceMax) first = *s.info().serExt->maxShaderBindingTableRecordIndex - (kRowRays - 1) * v.step;
   const FeatureSet f{Feature::RayTracingPipeline, dialectFeature(d)};
-  const std::vector<uint32_t>& w = runRow(s, f, sbtIndexPipeline(d), RowGeometry::OpaqueTriangles, {first, v.step});
+  const RowPipeline pipeline = sbtIndexPipeline(d);
+  const std::vector<uint32_t> w = runRow(s, f, pipeline, RowGeometry::OpaqueTriangles, {first, v.step});
   Expectations e("ray");
   for (uint32_t i = 0; i < kRowRays; ++i) {
     const uint32_t* r = &w[i * kRowWords];

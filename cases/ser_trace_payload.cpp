@@ -44,7 +44,8 @@ Case makeCase(std::string name, std::optional<Dialect> d, const Check& check) {
   FeatureSet f{Feature::RayTracingPipeline};
   if (d) f.add(dialectFeature(*d));
   return {std::move(name), f, nullptr, [d, f, &check](Session& s) {
-            const auto& w = runRow(s, f, tracePayloadPipeline(d), RowGeometry::NonOpaqueTriangles, {});
+            const RowPipeline pipeline = tracePayloadPipeline(d);
+            const auto w = runRow(s, f, pipeline, RowGeometry::NonOpaqueTriangles, {});
             Expectations e("ray");
             for (uint32_t i = 0; i < kRowRays; ++i) check(&w[i * kRowWords], i, e);
             return e.result();

@@ -199,11 +199,12 @@ Scene aabbSpheres() {
   return s;
 }
 
-// A triangle instance and two AABB instances of one two-geometry BLAS in one TLAS, with their own SBT record
-// offsets (the procedural hit groups are records 1 and 2, one per geometry); SkipTriangles and SkipAABBs
-// select one kind. Boxes of different sizes in different geometries and instances, and custom indices that
-// differ from instance ids, so that an intersection shader looking its box up by the wrong index (instance
-// id, custom index, geometry index) intersects another sphere.
+// An AABB instance of its own BLAS, a triangle instance and two AABB instances of one two-geometry BLAS in
+// one TLAS, with their own SBT record offsets (procedural hit groups: records 1 and 2, one per geometry of
+// the shared BLAS, and 3); SkipTriangles and SkipAABBs select one kind. Boxes of different sizes in different
+// BLASes, geometries and instances, and custom indices that differ from instance ids, so that an
+// intersection shader looking its box up by the wrong index (instance id, custom index, geometry index)
+// intersects another sphere.
 Scene mixed() {
   Scene s;
   s.name = "mixed_triangles_aabbs";
@@ -219,13 +220,24 @@ Scene mixed() {
   Instance box2 = box;
   box2.transform = Transform::translation({4, 3, 1});
   box2.customIndex = 3;
-  s.instances = {tri, box, box2};
-  s.hitGroups = {{}, {AnyHit::None, IntersectionProgram::Sphere}, {AnyHit::None, IntersectionProgram::Sphere}};
+  s.blases.push_back({{Geometry{Aabbs{{{{0, 0, -0.35f}, {0.7f, 0.7f, 0.35f}}}}, true}}});
+  Instance first;  // instance 0: the geometry index 0 of the others, read as an instance id, names this BLAS
+  first.blas = 2;
+  first.sbtOffset = 3;
+  first.transform = Transform::translation({-3, 0, 1});
+  first.customIndex = 11;
+  s.instances = {first, tri, box, box2};
+  s.hitGroups = {{}, {AnyHit::None, IntersectionProgram::Sphere}, {AnyHit::None, IntersectionProgram::Sphere},
+                 {AnyHit::None, IntersectionProgram::Sphere}};
   const std::vector<Ray> grid = downGrid(8, -0.2f, 2.0f);
   for (uint32_t flags : {0u, uint32_t(kRaySkipTriangles), uint32_t(kRaySkipAabbs)}) append(s.rays, withFlags(grid, flags));
-  // The second AABB instance: its three spheres (x 4..5.85, y 3..4.75).
+  // The second AABB instance: its three spheres (x 4..5.85, y 3..4.75); the first: its sphere (x -3..-2.3).
   for (Ray r : downGrid(8, 0, 2.0f)) {
     r.origin += glm::vec3(3.9f, 2.9f, 0);
+    s.rays.push_back(r);
+  }
+  for (Ray r : downGrid(4, 0, 0.8f)) {
+    r.origin += glm::vec3(-3.05f, -0.05f, 0);
     s.rays.push_back(r);
   }
   return s;

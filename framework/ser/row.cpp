@@ -70,8 +70,8 @@ uint32_t add(RtPipelineDesc& desc, const ProbeShader& s) { return addShader(desc
 
 }  // namespace
 
-const std::vector<uint32_t>& runRow(Session& session, const FeatureSet& features, const RowPipeline& p,
-                                    RowGeometry geometry, const std::vector<uint32_t>& control) {
+std::vector<uint32_t> runRow(Session& session, const FeatureSet& features, const RowPipeline& p,
+                             RowGeometry geometry, std::vector<uint32_t> control) {
   std::string id = "row.result." + p.name + "." + std::to_string(static_cast<int>(geometry));
   for (uint32_t c : control) id += "." + std::to_string(c);
   return session.shared<std::vector<uint32_t>>(id, [&] {

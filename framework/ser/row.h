@@ -38,9 +38,9 @@ struct RowPipeline {
 };
 
 // Runs kRowRays rays through `pipeline` over the row of `geometry`, with `control` in binding 2; returns
-// kRowWords words per ray (cached in the session by pipeline name and control words).
-const std::vector<uint32_t>& runRow(Session& session, const FeatureSet& features, const RowPipeline& pipeline,
-                                    RowGeometry geometry, const std::vector<uint32_t>& control);
+// kRowWords words per ray (a copy: the dispatch is cached in the session by pipeline name and control words).
+std::vector<uint32_t> runRow(Session& session, const FeatureSet& features, const RowPipeline& pipeline,
+                             RowGeometry geometry, std::vector<uint32_t> control);
 
 // What shaders/ser_row.glsl's rowWord gives: pcgHash(k * 8 + j), or for a float lane the same bits with the
 // exponent forced into [0.5, 2) (finite, normal, never flushed).
