@@ -196,6 +196,9 @@ Scene aabbSpheres() {
   s.rays.push_back(ray({0.5f, 0.5f, 0.5f}, {0, 0, -1}));   // from the centre: exit root
   s.rays.push_back(ray({3, 1, 1}, {1, 0.5f, 0.25f}));      // from inside, oblique
   s.rays.push_back(ray({-2, 0.5f, 0.5f}, {1, 0, 0}));      // along the x axis through both spheres
+  // tMin between the roots, 0.001 before the exit root (t0 = 2, t1 = 3): only the exit root counts, and a
+  // tMin read 0.1% too large (3.003) must miss.
+  s.rays.push_back(ray({0.5f, 0.5f, 3}, {0, 0, -1}, 2.999f, 1000.0f));
   return s;
 }
 
