@@ -18,18 +18,14 @@ struct ActivityPayload {
   uint value;  // what it computed
 };
 
-uint activityHash(uint v) {
-  const uint s = v * 747796405u + 2891336453u;
-  const uint w = ((s >> ((s >> 28u) + 4u)) ^ s) * 277803737u;
-  return (w >> 22u) ^ w;
-}
+#include "pcg_hash.glsl"
 
-uint materialOf(uint instance) { return activityHash(instance ^ 0xA5A5u) % kMaterials; }
+uint materialOf(uint instance) { return pcgHash(instance ^ 0xA5A5u) % kMaterials; }
 
 // Ray i: straight down +z from z = -1 onto the centre of its target instance, jittered by at most a quarter
 // of the quad's half-size away from any edge; a miss ray aims at the empty corner between four quads.
 void activityRay(uint i, out vec3 origin, out vec3 direction) {
-  const uint h = activityHash(i);
+  const uint h = pcgHash(i);
   const uint target = h % kInstances;
   const bool miss = ((h >> 16u) & 7u) == 0u;
   const vec2 centre = vec2(float(target % kGridSide), float(target / kGridSide)) * 2.0;

@@ -11,7 +11,7 @@ const uint kMaterial = ${MATERIAL}u;
 
 void main() {
   uint v = gl_PrimitiveID + gl_InstanceID * 2u + kMaterial * 0x9E3779B9u;
-  for (uint k = 0u; k < 32u + 16u * kMaterial; ++k) v = activityHash(v + k);
+  for (uint k = 0u; k < 32u + 16u * kMaterial; ++k) v = pcgHash(v + k);
   payload.key = kMaterial;
   payload.value = v;
 }

@@ -8,7 +8,7 @@ layout(location = 0) rayPayloadInEXT ActivityPayload payload;
 
 void main() {
   uint v = gl_LaunchIDEXT.x;
-  for (uint k = 0u; k < 16u; ++k) v = activityHash(v + k);
+  for (uint k = 0u; k < 16u; ++k) v = pcgHash(v + k);
   payload.key = kMissKey;
   payload.value = v;
 }

@@ -140,11 +140,7 @@ void recordGetters(uint i, HitObject h) {
   probes[i] = p;
 }
 
-uint pcgHash(uint v) {
-  const uint s = v * 747796405u + 2891336453u;
-  const uint w = ((s >> ((s >> 28u) + 4u)) ^ s) * 277803737u;
-  return (w >> 22u) ^ w;
-}
+#include "pcg_hash.glsl"
 
 // The coherence hint of a hinted reorder (ProbeHint): fixed patterns, or what the hit object hit.
 uint hintFor(uint i, HitObject h) {

@@ -7,11 +7,7 @@ layout(set = 0, binding = 2, scalar) readonly buffer Control { uint control[8]; 
 const uint kRowPrimitives = 16u;
 const uint kRowWords = 32u;
 
-uint pcgHash(uint v) {
-  const uint s = v * 747796405u + 2891336453u;
-  const uint w = ((s >> ((s >> 28u) + 4u)) ^ s) * 277803737u;
-  return (w >> 22u) ^ w;
-}
+#include "pcg_hash.glsl"
 // Word j of primitive k; a float lane gets its exponent forced into [0.5, 2) (finite, normal).
 uint rowWord(uint k, uint j, bool floatLane) {
   const uint w = pcgHash(k * 8u + j);

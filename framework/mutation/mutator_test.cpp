@@ -444,13 +444,13 @@ TEST(Mutator, HintBitsMovesTheConstantBitCountByOne) {
     const std::string dn = dialectName(d);
     const Op withHint = d == Dialect::Ext ? Op::OpReorderThreadWithHintEXT : Op::OpReorderThreadWithHintNV;
     const Op withObject = d == Dialect::Ext ? Op::OpReorderThreadWithHitObjectEXT : Op::OpReorderThreadWithHitObjectNV;
-    // reorderThread(pcg(i), 3u); reorderThread(pcg(i + 1u), 16u); reorderThread(0u, 0u): 0 - 1 has no site.
+    // reorderThread(pcgHash(i), 3u); reorderThread(pcgHash(i + 1u), 16u); reorderThread(0u, 0u): 0 - 1 has no site.
     const ProbeShader repeated = reorderShader({d, ReorderShape::Repeated, false});
     const auto r = compileFile(repeated.file, repeated.stage, repeated.subs);
     ASSERT_EQ(countOpcode(r, withHint), 3u);
     check(r, plus, withHint, 2, {{3, 4}, {16, 17}, {0, 1}}, dn + " reorder.repeated");
     check(r, minus, withHint, 2, {{3, 2}, {16, 15}}, dn + " reorder.repeated");
-    // The loop: reorderThread(pcg(i + k), 4u).
+    // The loop: reorderThread(pcgHash(i + k), 4u).
     const ProbeShader loop = reorderShader({d, ReorderShape::Loop, false});
     const auto l = compileFile(loop.file, loop.stage, loop.subs);
     check(l, plus, withHint, 2, {{4, 5}}, dn + " reorder.loop");

@@ -22,12 +22,10 @@ const char* activityModeName(ActivityMode m) {
 
 bool activityModeUsesSer(ActivityMode m) { return m != ActivityMode::Plain; }
 
-uint32_t activityHash(uint32_t v) { return pcgHash(v); }  // shaders/ser_activity.glsl's hash
-
-uint32_t activityMaterial(uint32_t instance) { return activityHash(instance ^ 0xA5A5u) % kActivityMaterials; }
+uint32_t activityMaterial(uint32_t instance) { return pcgHash(instance ^ 0xA5A5u) % kActivityMaterials; }
 
 uint32_t activityExpectedKey(uint32_t ray) {
-  const uint32_t h = activityHash(ray);
+  const uint32_t h = pcgHash(ray);
   if (((h >> 16) & 7u) == 0) return kActivityMissKey;
   return activityMaterial(h % kActivityInstances);
 }

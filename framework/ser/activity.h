@@ -46,8 +46,7 @@ static_assert(kActivityMissKey < (1u << kActivityHintBits));
 enum ActivityWord : uint32_t { kActKey = 0, kActSubgroup = 1, kActLane = 2, kActLanes = 3, kActDistinct = 4,
                                kActAfter = 5, kActExecutedKey = 10, kActDone = 11 };
 
-// The CPU mirror of ser_activity.glsl.
-uint32_t activityHash(uint32_t v);
+// The CPU mirror of ser_activity.glsl (its hash is pcgHash, framework/ser/probe.h).
 uint32_t activityMaterial(uint32_t instance);
 // The key ray i carries: its target instance's material, or kActivityMissKey for a miss ray.
 uint32_t activityExpectedKey(uint32_t ray);

@@ -112,7 +112,7 @@ static_assert(offsetof(HitObjectRecord, tMin) == 40);
 static_assert(offsetof(HitObjectRecord, objectToWorld) == 96);
 static_assert(offsetof(HitObjectRecord, attributes) == 192);
 inline constexpr uint32_t kStateHit = 1, kStateMiss = 2, kStateEmpty = 4;
-// What ProbeReorder::BothPayloads leaves in livePayloads for ray i (ser_probe.glsl's pcgHash is pcgHash here).
+// shaders/pcg_hash.glsl on the CPU, and what ProbeReorder::BothPayloads leaves in livePayloads for ray i.
 uint32_t pcgHash(uint32_t v);
 inline uint32_t livePayloadWord(uint32_t i, uint32_t k) {
   switch (k) {

@@ -45,11 +45,11 @@ std::string reorderCode(ReorderShape s) {
   switch (s) {
     case ReorderShape::Hint: return "reorderThread(hintFor(i), bits);\n  reorders = 1u;";
     case ReorderShape::Loop:
-      return "for (uint k = 0u; k <= i % 3u; ++k) {\n    reorderThread(pcg(i + k), 4u);\n    reorders += 1u;\n  }";
+      return "for (uint k = 0u; k <= i % 3u; ++k) {\n    reorderThread(pcgHash(i + k), 4u);\n    reorders += 1u;\n  }";
     case ReorderShape::Divergent:
-      return "if ((i & 1u) == 0u) {\n    reorderThread(pcg(i), 8u);\n    reorders = 1u;\n  }";
+      return "if ((i & 1u) == 0u) {\n    reorderThread(pcgHash(i), 8u);\n    reorders = 1u;\n  }";
     case ReorderShape::Repeated:
-      return "reorderThread(pcg(i), 3u);\n  reorderThread(pcg(i + 1u), 16u);\n  reorderThread(0u, 0u);\n"
+      return "reorderThread(pcgHash(i), 3u);\n  reorderThread(pcgHash(i + 1u), 16u);\n  reorderThread(0u, 0u);\n"
              "  reorders = 3u;";
   }
   return "";
