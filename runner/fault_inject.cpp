@@ -63,7 +63,7 @@ Case withFault(const Case& c, Fault fault, int attempt) {
         std::fprintf(stderr, "fault injection: hanging in %s\n", name.c_str());
         // Forever, unless the single-process run is asked to stop (then the case is not reported).
         while (!stopSignal()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-        return Result::fail("interrupted");
+        return Result::fail(kStoppedMessage);
       case Fault::DeviceLost:
         throw VulkanError("vkQueueSubmit returned VK_ERROR_DEVICE_LOST (fault injection)", VK_ERROR_DEVICE_LOST);
       case Fault::Fail: return Result::fail("fault injection: fail");

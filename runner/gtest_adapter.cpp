@@ -27,9 +27,9 @@ class CaseTest : public testing::Test {
  public:
   CaseTest(Session& session, const Case& c) : session_(session), case_(c) {}
   void TestBody() override {
-    if (stopSignal()) GTEST_SKIP() << "interrupted";  // not reported (SinkListener)
+    if (stopSignal()) GTEST_SKIP() << kStoppedMessage;  // not reported (SinkListener)
     Result r = runCase(session_, case_);
-    if (stopSignal() && r.status == Status::Fail && r.message == "interrupted") return;  // a stopped hang
+    if (stopSignal() && r.status == Status::Fail && r.message == kStoppedMessage) return;
     results()[case_.name] = r;
     switch (r.status) {
       case Status::Pass: break;

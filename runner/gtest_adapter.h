@@ -25,6 +25,9 @@ class CaseSink {
 // cases after it are not run and not reported, and the caller writes the results of those that ended.
 void installStopHandlers();
 int stopSignal();  // the signal that asked to stop, or 0
+// The message of a case that gave up because the run was asked to stop (fault injection's hang): such a
+// case is not reported either.
+inline constexpr const char* kStoppedMessage = "stopped: the run was asked to stop";
 
 // `faults` (fault_inject.h) replace the matching cases; `attempt` is 0 except in the runner's retries.
 void runWithGoogleTest(Session& session, const std::vector<const Case*>& cases, CaseSink& sink,

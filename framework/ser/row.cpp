@@ -62,10 +62,6 @@ struct BuiltRow {
   std::unique_ptr<RtPipeline> pipeline;
 };
 
-struct RowAccel {
-  std::unique_ptr<SceneAccel> accel;
-};
-
 uint32_t add(RtPipelineDesc& desc, const ProbeShader& s) { return addShader(desc, s.stage, s.file, s.subs); }
 
 }  // namespace
@@ -76,18 +72,15 @@ std::vector<uint32_t> runRow(Session& session, const FeatureSet& features, const
   for (uint32_t c : control) id += "." + std::to_string(c);
   return session.shared<std::vector<uint32_t>>(id, [&] {
     Device& device = session.device(features);
-    auto& accel = session.shared<RowAccel>("row.accel." + std::to_string(static_cast<int>(geometry)), [&] {
-      auto a = std::make_unique<RowAccel>();
-      a->accel = std::make_unique<SceneAccel>(device, rowScene(geometry));
-      return a;
-    });
+    auto& accel = session.shared<SceneAccel>("row.accel." + std::to_string(static_cast<int>(geometry)),
+                                             [&] { return std::make_unique<SceneAccel>(device, rowScene(geometry)); });
     Buffer words(device, sizeof(uint32_t) * kRowWords * kRowRays, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     words.fill(0);
     std::vector<uint32_t> c = control;
     c.resize(kRowControlWords, 0);
     Buffer controlBuffer = makeBuffer(device, std::span<const uint32_t>(c), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     const Bindings bindings =
-        Bindings().accelerationStructure(0, accel.accel->tlas()).storageBuffer(1, words).storageBuffer(2, controlBuffer);
+        Bindings().accelerationStructure(0, accel.tlas()).storageBuffer(1, words).storageBuffer(2, controlBuffer);
     auto& built = session.shared<BuiltRow>("row.pipeline." + p.name, [&] {
       auto b = std::make_unique<BuiltRow>();
       b->layout = std::make_shared<DescriptorLayout>(device, bindings);
