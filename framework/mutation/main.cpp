@@ -14,13 +14,12 @@
 // never makes one, so forking is safe): a mutant that crashes the driver (an index swapped into a buffer
 // address) or hangs it is killed by the case that was running (Crash, or Timeout after --timeout s).
 #include <signal.h>
-
-#include <csignal>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <functional>
 #include <sstream>
 #include <fstream>
@@ -332,6 +331,7 @@ int main(int argc, char** argv) {
         if (it != cases.end()) std::rotate(cases.begin(), it, it + 1);
         byTier();
       }
+      // "(before any case)": the mutant crashed the child before its first case, which every tier would see.
       if (!m.killer.empty()) m.killerTier = m.killer.front() == '(' ? ser::Tier::Smoke : ser::tierOf(m.killer);
       m.outcome = !m.killer.empty() ? "killed" : applied ? "survived" : "not_exercised";
       std::cout << "[" << i + 1 << "/" << mutants.size() << "] " << m.outcome << "  " << m.id()
