@@ -5,6 +5,10 @@
 // Bindings: 0 TLAS, 1 rays, 2 execution records, 3-4 sphere boxes (intersection_sphere.rint),
 // 5 hit-object records, 6 hit inputs (what record-hit encodes), 7 reorder control.
 //
+// PROBE_HITS and PROBE_MISSES say whether the construction can make a hit and a miss (constructMakes): the
+// getters only such objects define, and the executed shader that only they reach, are compiled out
+// otherwise, since no case could see them.
+//
 // The including shader defines PROBE_HERE to 1 in the one stage that probes. The others see only the
 // records: they use no SER at all (and glslang 16.6 emits an unused hitObjectAttribute variable without
 // the SER capability, which spirv-val rightly rejects).
@@ -74,6 +78,8 @@ struct WidePayload {
 // The execute payload's type and location (framework/ser/probe.cpp: ProbeKey::otherPayload).
 #define ExecPayload ${EXEC_PAYLOAD}
 #define EXEC_LOCATION ${EXEC_LOCATION}
+#define PROBE_HITS ${PROBE_HITS}
+#define PROBE_MISSES ${PROBE_MISSES}
 // The tail the executed shader leaves: set once; a second execution of one object (a driver running an
 // execute twice) leaves 0xD0D0D0D0 instead, which no check accepts.
 uint executedTail(uint before, uint recordId) { return before == 0u ? 0x7A110000u | recordId : 0xD0D0D0D0u; }
@@ -108,6 +114,7 @@ void recordGetters(uint i, HitObject h) {
   p.objectToWorld = mat4x3(0.0); p.worldToObject = mat4x3(0.0); p.attributes = vec4(0.0);
   // Getters are only defined for what was encoded: nothing for an empty object, ray values and the SBT
   // record for a miss, everything for a hit.
+#if PROBE_HITS || PROBE_MISSES
   if (hoIsHit(h) || hoIsMiss(h)) {
     p.tMin = hoGetRayTMin(h);
     p.tMax = hoGetRayTMax(h);
@@ -119,6 +126,8 @@ void recordGetters(uint i, HitObject h) {
     p.rayFlags = hoGetRayFlags(h);
 #endif
   }
+#endif
+#if PROBE_HITS
   if (hoIsHit(h)) {
     p.instanceId = uint(hoGetInstanceId(h));
     p.instanceCustomIndex = uint(hoGetInstanceCustomIndex(h));
@@ -137,6 +146,7 @@ void recordGetters(uint i, HitObject h) {
       p.attributes = vec4(sphereAttributes, 0.0);
     }
   }
+#endif
   probes[i] = p;
 }
 

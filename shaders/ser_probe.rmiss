@@ -17,9 +17,12 @@ void main() {
 #if PROBE_HERE
     probeRay(i);
 #endif
-  } else {
+  }
+#if PROBE_MISSES  // only an executed miss reaches this shader in capture mode
+  else {
     executions[i] = capturedMiss(recordId);
     payload.marker = 0xC0DE0000u | recordId;
     payload.tail = executedTail(payload.tail, recordId);
   }
+#endif
 }

@@ -19,9 +19,12 @@ void main() {
 #if PROBE_HERE
     probeRay(i);
 #endif
-  } else {
+  }
+#if PROBE_HITS  // only an executed hit reaches this shader in capture mode
+  else {
     executions[i] = capturedHit(recordId, vec4(attribs, 0.0, 0.0));
     payload.marker = 0xC0DE0000u | recordId;
     payload.tail = executedTail(payload.tail, recordId);
   }
+#endif
 }

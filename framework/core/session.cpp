@@ -1,5 +1,7 @@
 #include "framework/core/session.h"
 
+#include <utility>
+
 #include "framework/shader/compiler.h"
 #include "framework/shader/templates.h"
 #include "framework/vk/check.h"
@@ -10,11 +12,27 @@ namespace ser {
 Device& Session::device(const FeatureSet& features) {
   if (!device_ || !(device_->features() == features)) {
     shared_.clear();
+    keyModules_.clear();
     device_.reset();
     device_ = std::make_unique<Device>(info_, features);
   }
   return *device_;
 }
+
+void Session::noteModule(const std::string& name) {
+  used_.insert(name);
+  for (const std::string& key : making_) keyModules_[key].insert(name);
+}
+
+void Session::noteUse(const std::string& key) {
+  auto it = keyModules_.find(key);
+  if (it == keyModules_.end()) return;
+  used_.insert(it->second.begin(), it->second.end());
+  // A shared object made from another one depends on its modules too.
+  for (const std::string& outer : making_) keyModules_[outer].insert(it->second.begin(), it->second.end());
+}
+
+std::set<std::string> Session::takeUsedModules() { return std::exchange(used_, {}); }
 
 namespace {
 

@@ -1,5 +1,5 @@
 # ser-mutate: mutation testing of the suite (main.cpp). The mutator is a library so its unit tests link it.
-add_library(ser_mutation STATIC mutator.cpp)
+add_library(ser_mutation STATIC mutator.cpp pool.cpp score.cpp)
 target_include_directories(ser_mutation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ser_mutation PUBLIC ser_framework)  # glslang (spirv.hpp11), SPIRV-Tools (spvBinaryParse)
 
@@ -8,9 +8,10 @@ add_executable(ser-mutate main.cpp)
 target_link_libraries(ser-mutate PRIVATE ser_mutation ser_cases ser_framework CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(ser-mutate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-# The operators on real modules of the suite (no device needed).
-add_executable(mutation_tests mutator_test.cpp)
+# The operators on real modules of the suite, and the worker pool (no device needed).
+add_executable(mutation_tests mutator_test.cpp pool_test.cpp score_test.cpp)
 target_link_libraries(mutation_tests PRIVATE ser_mutation ser_framework GTest::gtest_main)
+target_compile_definitions(mutation_tests PRIVATE SER_NV_EQUIVALENTS="${CMAKE_CURRENT_SOURCE_DIR}/nv_equivalents.txt")
 gtest_discover_tests(mutation_tests TEST_PREFIX "mutation/" DISCOVERY_MODE PRE_TEST)
 
 # CI on lavapipe: every built-in mutant (a built-in read as another, builtin.*; a float built-in a few ULPs or

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstring>
 #include <map>
 #include <set>
 
@@ -231,6 +232,7 @@ struct Edit {
 struct Site {
   std::vector<Edit> edits;
   uint32_t newIds = 0;
+  std::string what;  // float.ulp: the getter or built-in perturbed (SiteInfo)
 };
 
 Site replaceWord(size_t at, uint32_t value) { return {{{at, 1, {value}}}}; }
@@ -365,6 +367,22 @@ std::vector<Parsed> parse(const std::vector<uint32_t>& spirv) {
   return std::move(state.out);
 }
 
+// Names for site descriptions, from the operators' own: "GetRayTMinNV", "RayTmin" (the part before "->").
+std::string operandName(Operator::Kind kind, uint32_t value) {
+  for (const Operator& o : allOperators())
+    if (o.kind == kind && o.from == value) return o.name.substr(0, o.name.find("->"));
+  return "";
+}
+std::string opcodeName(uint32_t opcode) {
+  const std::string n = operandName(Operator::Kind::Opcode, opcode);
+  return n.empty() ? "opcode " + std::to_string(opcode) : n;
+}
+std::string builtInName(uint32_t builtin) {
+  if (builtin == static_cast<uint32_t>(spv::BuiltIn::HitTNV)) return "HitT";
+  const std::string n = operandName(Operator::Kind::BuiltIn, builtin);
+  return n.empty() ? "BuiltIn " + std::to_string(builtin) : n;
+}
+
 std::vector<Site> floatSites(const std::vector<uint32_t>& spirv, const std::vector<Instruction>& code,
                              const Operator& o) {
   std::vector<Site> out;
@@ -373,13 +391,13 @@ std::vector<Site> floatSites(const std::vector<uint32_t>& spirv, const std::vect
   const std::vector<Parsed> parsed = parse(spirv);
   // Float types: id -> (the float32 scalar type, the multiply for a value of that type).
   std::map<uint32_t, std::pair<uint32_t, Op>> floatTypes;
-  std::set<uint32_t> builtIns, pointers;  // float built-in variables; they and access chains into them
+  std::map<uint32_t, uint32_t> builtIns, pointers;  // float built-in variables (-> BuiltIn); they and chains into them
   for (const Instruction& in : code)
     if (in.opcode == op(Op::OpDecorate) && in.words == 4 &&
         spirv[in.offset + 2] == static_cast<uint32_t>(spv::Decoration::BuiltIn) &&
         std::find(std::begin(kFloatBuiltIns), std::end(kFloatBuiltIns), static_cast<spv::BuiltIn>(spirv[in.offset + 3])) !=
             std::end(kFloatBuiltIns))
-      builtIns.insert(spirv[in.offset + 1]);
+      builtIns[spirv[in.offset + 1]] = spirv[in.offset + 3];
   // Uses of each id in the function bodies (annotations and debug names keep naming the original).
   std::map<uint32_t, std::vector<size_t>> uses;
   bool inFunction = false;
@@ -400,9 +418,9 @@ std::vector<Site> floatSites(const std::vector<uint32_t>& spirv, const std::vect
       if (c != floatTypes.end() && c->second.second == Op::OpVectorTimesScalar)
         floatTypes[p.resultId] = {c->second.first, Op::OpMatrixTimesScalar};
     }
-    if (p.opcode == op(Op::OpVariable) && builtIns.count(p.resultId)) pointers.insert(p.resultId);
+    if (p.opcode == op(Op::OpVariable) && builtIns.count(p.resultId)) pointers[p.resultId] = builtIns[p.resultId];
     if ((p.opcode == op(Op::OpAccessChain) || p.opcode == op(Op::OpInBoundsAccessChain)) && pointers.count(spirv[at + 3]))
-      pointers.insert(p.resultId);
+      pointers[p.resultId] = pointers[spirv[at + 3]];
   }
   for (const Parsed& p : parsed) {
     const bool getter = std::find(std::begin(kFloatGetters), std::end(kFloatGetters), static_cast<Op>(p.opcode)) !=
@@ -417,6 +435,7 @@ std::vector<Site> floatSites(const std::vector<uint32_t>& spirv, const std::vect
                {p.offset + (spirv[p.offset] >> 16), 0, {word0(5, multiply), p.typeId, product, p.resultId, constant}}},
               2};
     for (size_t w : uses[p.resultId]) site.edits.push_back({w, 1, {product}});
+    site.what = getter ? opcodeName(p.opcode) : builtInName(pointers.at(spirv[p.offset + 3]));
     out.push_back(std::move(site));
   }
   return out;
@@ -453,6 +472,32 @@ const std::vector<Operator>& allOperators() {
 }
 
 size_t countSites(const std::vector<uint32_t>& spirv, const Operator& op) { return sites(spirv, op).size(); }
+
+SiteInfo describeSite(const std::vector<uint32_t>& spirv, const Operator& op, size_t site) {
+  const auto all = sites(spirv, op);
+  if (site >= all.size()) return {};
+  SiteInfo info;
+  info.what = all[site].what;
+  const std::vector<Instruction> code = instructions(spirv);
+  // The function holding the site's last edit (edits before the first function add constants only).
+  size_t at = 0;
+  for (const Edit& e : all[site].edits) at = std::max(at, e.at);
+  std::map<uint32_t, std::string> names;
+  for (const Instruction& in : code)
+    if (in.opcode == static_cast<uint32_t>(Op::OpName) && in.words >= 3) {
+      const char* text = reinterpret_cast<const char*>(&spirv[in.offset + 2]);
+      const std::string name(text, strnlen(text, (in.words - 2) * 4));
+      names[spirv[in.offset + 1]] = name.substr(0, name.find('('));  // glslang: "hintFor(u1;..."
+    }
+  uint32_t function = 0;
+  for (const Instruction& in : code) {
+    if (in.offset > at) break;
+    if (in.opcode == static_cast<uint32_t>(Op::OpFunction)) function = spirv[in.offset + 2];
+    if (in.opcode == static_cast<uint32_t>(Op::OpFunctionEnd)) function = 0;
+  }
+  if (function) info.function = names.count(function) ? names[function] : "%" + std::to_string(function);
+  return info;
+}
 
 std::optional<std::vector<uint32_t>> apply(const std::vector<uint32_t>& spirv, const Operator& op, size_t site) {
   auto all = sites(spirv, op);

@@ -91,6 +91,14 @@ const std::vector<Operator>& allOperators();
 // How many sites `op` has in `spirv` (0: it does not apply).
 size_t countSites(const std::vector<uint32_t>& spirv, const Operator& op);
 
+// What a site is, for equivalence rules and reports: the function holding it (its OpName up to '(', e.g.
+// "hintFor"; empty for a module-wide change such as a built-in decoration) and, for float.ulp, the getter or
+// built-in perturbed ("GetWorldToObjectNV", "ObjectToWorld").
+struct SiteInfo {
+  std::string function, what;
+};
+SiteInfo describeSite(const std::vector<uint32_t>& spirv, const Operator& op, size_t site);
+
 // `spirv` with the operator applied at site `site` (0-based, < countSites), or nothing if out of range. The
 // result may differ from `spirv` in more than one word, and in length (instructions removed or added, new
 // ids in the bound).

@@ -4,6 +4,7 @@
 // passes spirv-val, or is rejected where the stage does not allow it.
 #include <algorithm>
 #include <bit>
+#include <deque>
 #include <map>
 #include <set>
 #include <sstream>
@@ -13,6 +14,7 @@
 #include <spirv-tools/libspirv.hpp>
 
 #include "framework/mutation/mutator.h"
+#include "framework/mutation/score.h"
 #include "framework/ser/activity.h"
 #include "framework/ser/probe.h"
 #include "framework/ser/reorder.h"
@@ -679,6 +681,59 @@ TEST(Mutator, FloatUlpScalesEveryFloatGetter) {
                       std::string(dialectName(d)) + " probe closest-hit");
     }
   }
+}
+
+// Equivalence rules name sites by function and value: the probe's float getters sit in recordGetters, in
+// the order the template reads them; the hint's getters in hintFor; a built-in decoration change in no function.
+TEST(Mutator, DescribeSiteNamesTheFunctionAndTheValue) {
+  const Words rgen = compileProbe({Dialect::Nv, Construct::Trace, Stage::Raygen, ProbeReorder::ThreadHint});
+  const Operator ulp = find("float.ulp:4ulp");
+  ASSERT_GE(countSites(rgen, ulp), 8u);
+  const SiteInfo first = describeSite(rgen, ulp, 0);
+  EXPECT_EQ(first.function, "recordGetters");
+  EXPECT_EQ(first.what, "GetRayTMinNV");
+  EXPECT_EQ(describeSite(rgen, ulp, 7).what, "GetWorldToObjectNV");
+  const Operator index = find("getter.index:GetInstanceIdNV->GetPrimitiveIndexNV");
+  std::set<std::string> functions;
+  for (size_t k = 0; k < countSites(rgen, index); ++k) functions.insert(describeSite(rgen, index, k).function);
+  EXPECT_EQ(functions, (std::set<std::string>{"recordGetters", "hintFor"}));
+  // A built-in read redirected inside the capture closest-hit's main: a function, no float value.
+  const Words chit = compileFile("capture_triangle.rchit", VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR);
+  const SiteInfo load = describeSite(chit, find("builtin.index:InstanceId->PrimitiveId"), 0);
+  EXPECT_FALSE(load.function.empty());
+  EXPECT_TRUE(load.what.empty());
+  EXPECT_EQ(describeSite(chit, ulp, 1000).function, "");  // no such site
+}
+
+// The NV run's rules (nv_equivalents.txt) on real modules: the hint's getters and the 4ulp of toleranced
+// values are covered; the same getters where the probe records them, and exact values, are not.
+TEST(Mutator, NvEquivalenceRulesCoverOnlyTheirClasses) {
+  const Equivalents rules(SER_NV_EQUIVALENTS);
+  const ProbeKey key{Dialect::Nv, Construct::Trace, Stage::Raygen, ProbeReorder::ThreadHint};
+  const Words rgen = compileProbe(key);
+  const auto mutant = [&](const std::string& id, size_t site) {
+    static std::deque<Operator> ops;  // kept alive (a deque does not move them): Mutant points at its operator
+    ops.push_back(find(id));
+    Mutant m{"ser_probe.rgen [CONSTRUCT=#ca641ce1, DIALECT=NV]", &ops.back(), site};
+    const SiteInfo info = describeSite(rgen, ops.back(), site);
+    m.function = info.function;
+    m.what = info.what;
+    return m;
+  };
+  const std::string index = "getter.index:GetInstanceIdNV->GetPrimitiveIndexNV";
+  size_t inHint = 0, inRecord = 0;
+  for (size_t k = 0; k < countSites(rgen, find(index)); ++k) {
+    const Mutant m = mutant(index, k);
+    (rules.why(m) ? inHint : inRecord) += 1;
+    EXPECT_EQ(rules.why(m) != nullptr, m.function == "hintFor") << m.key();
+  }
+  EXPECT_EQ(inHint, 1u);
+  EXPECT_EQ(inRecord, 1u);
+  EXPECT_NE(rules.why(mutant("float.ulp:4ulp", 7)), nullptr);      // GetWorldToObjectNV
+  EXPECT_EQ(rules.why(mutant("float.ulp:4ulp", 0)), nullptr);      // GetRayTMinNV: bit-exact
+  EXPECT_EQ(rules.why(mutant("float.ulp:rel1e-3", 7)), nullptr);   // 1e-3 is beyond every bound
+  Mutant empty{"ser_probe.rgen [CONSTRUCT=hoRecordEmpty(h);, DIALECT=NV]", &allOperators().front(), 0};
+  EXPECT_EQ(rules.why(empty), nullptr);  // a built-in swap, not an execute
 }
 
 }  // namespace

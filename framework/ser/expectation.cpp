@@ -138,6 +138,21 @@ RayExpectation expectationFor(const ProbeKey& key, const Scene& scene, size_t i,
   return e;
 }
 
+bool constructMakes(Construct c, ObjectKind kind) {
+  switch (c) {
+    case Construct::RecordEmpty: return kind == ObjectKind::Empty;
+    case Construct::RecordMiss: return kind == ObjectKind::Miss;
+    // Rays without a reference hit record nothing: the object stays empty.
+    case Construct::RecordHit:
+    case Construct::RecordHitWithIndex: return kind == ObjectKind::Hit || kind == ObjectKind::Empty;
+    case Construct::Trace:
+    case Construct::TraceSetSbtIndex:
+    case Construct::FromQuery:
+    case Construct::FromQueryHitKind: return kind == ObjectKind::Hit || kind == ObjectKind::Miss;
+  }
+  return false;
+}
+
 ObjectKind certainKind(const ProbeKey& key, const Ray& ray, const RayOutcome& outcome, const HitInput& input) {
   bool must = false, may = false;
   probeCondition(key.stage, ray, outcome, must, may);

@@ -4,6 +4,7 @@
 
 #include "framework/capture/scene_program.h"
 #include "framework/core/session.h"
+#include "framework/ser/expectation.h"
 #include "framework/vk/accel.h"
 #include "framework/vk/descriptors.h"
 #include "framework/vk/shader_layout.h"
@@ -231,7 +232,11 @@ std::vector<ProbeShader> probeShaders(const ProbeKey& key) {
                           {"EXEC_PAYLOAD", key.otherPayload ? "WidePayload" : "ProbePayload"},
                           {"EXEC_LOCATION", key.otherPayload ? "4" : "2"},
                           {"PROBE_EXTENSIONS", isFromQuery(key.construct) ? "#extension GL_EXT_ray_query : require" : ""},
-                          {"EXECUTE", execute}};
+                          {"EXECUTE", execute},
+                          // What the construction can make: the getters and executed shaders of the others
+                          // are compiled out (dead code would only add mutants no case can kill).
+                          {"PROBE_HITS", constructMakes(key.construct, ObjectKind::Hit) ? "1" : "0"},
+                          {"PROBE_MISSES", constructMakes(key.construct, ObjectKind::Miss) ? "1" : "0"}};
   auto with = [&](const char* point, bool on) {
     Substitutions s = common;
     s[point] = on ? "1" : "0";

@@ -81,5 +81,44 @@ TEST_F(SessionTest, DeviceIsReusedForTheSameFeatures) {
   EXPECT_EQ(first, &session().device({Feature::RayTracingPipeline}));
 }
 
+// Mutation testing runs a mutant only against the cases that use its module: a case that only reads a shared
+// object an earlier case made (a batch's pipeline) must still name the modules that object was made from.
+TEST_F(SessionTest, UsedModulesIncludeThoseOfSharedObjectsMadeEarlier) {
+  Session s(instance_->select(""));
+  auto inner = [&] {
+    return s.shared<int>("inner", [&] {
+      s.noteModule("inner.rgen");
+      return std::make_unique<int>(1);
+    });
+  };
+  auto outer = [&] {
+    return s.shared<int>("outer", [&] {
+      inner();
+      s.noteModule("outer.rchit");
+      return std::make_unique<int>(2);
+    });
+  };
+  using Set = std::set<std::string>;
+  EXPECT_EQ(outer(), 2);
+  EXPECT_EQ(s.takeUsedModules(), (Set{"inner.rgen", "outer.rchit"}));
+  EXPECT_EQ(s.takeUsedModules(), Set{});  // taken
+  EXPECT_EQ(outer(), 2);                    // made earlier: nothing compiles, the modules still count
+  EXPECT_EQ(s.takeUsedModules(), (Set{"inner.rgen", "outer.rchit"}));
+  EXPECT_EQ(inner(), 1);
+  EXPECT_EQ(s.takeUsedModules(), Set{"inner.rgen"});
+  s.noteModule("direct.rmiss");  // compiled by the case itself, outside any shared object
+  EXPECT_EQ(s.takeUsedModules(), Set{"direct.rmiss"});
+}
+
+// A make() that throws leaves no half-made object and does not attribute later modules to its key.
+TEST_F(SessionTest, ThrowingMakeLeavesTheStackClean) {
+  Session s(instance_->select(""));
+  EXPECT_THROW(s.shared<int>("bad", [&]() -> std::unique_ptr<int> { throw std::runtime_error("no"); }), std::runtime_error);
+  s.noteModule("later.rgen");
+  s.takeUsedModules();
+  EXPECT_EQ(s.shared<int>("good", [] { return std::make_unique<int>(3); }), 3);
+  EXPECT_EQ(s.takeUsedModules(), std::set<std::string>{});
+}
+
 }  // namespace
 }  // namespace ser

@@ -1,0 +1,94 @@
+// Scores without a device: what counts as killed, survived and equivalent, per tier, and the interval.
+#include "framework/mutation/score.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+namespace ser::mutation {
+namespace {
+
+const Operator kPlain{"getter.index", "A->B", Operator::Kind::Opcode};
+const Operator kBySpec{"hint.bits", "+1", Operator::Kind::HintBits, 0, 0, 1, 1.0f, "hints never change results"};
+
+Mutant make(const Operator& op, size_t site, std::string outcome, Tier killerTier = Tier::Full) {
+  Mutant m{"m.rgen", &op, site, std::move(outcome)};
+  if (m.outcome == "killed") m.killer = "some.case";
+  m.killerTier = killerTier;
+  return m;
+}
+
+// An --equivalent file with `text`.
+Equivalents fromText(const std::string& text) {
+  const std::string path = testing::TempDir() + "/equivalent.txt";
+  std::ofstream(path) << "# a comment\n\n" << text;
+  return Equivalents(path);
+}
+
+TEST(Score, RulesMatchTheSiteKeyAndMayBeKilled) {
+  Mutant a = make(kPlain, 0, "survived"), b = make(kPlain, 1, "killed"), c = make(kPlain, 2, "survived");
+  a.function = "hintFor";
+  b.function = "hintFor";
+  c.function = "recordGetters";
+  c.what = "GetWorldToObjectNV";
+  const Equivalents e = fromText("*|getter.index:*|* @hintFor *  # only a hint\n*=GetWorldToObject*  # within tolerance\n");
+  ASSERT_NE(e.why(a), nullptr);
+  EXPECT_EQ(*e.why(a), "only a hint");
+  EXPECT_EQ(*e.why(c), "within tolerance");
+  EXPECT_FALSE(e.listed(a));
+  const Scores s = score({a, b, c}, e, Tier::Full);
+  EXPECT_EQ(s.total.equivalent, 2u);
+  EXPECT_EQ(s.total.killed, 1u);
+  EXPECT_TRUE(s.findings.empty());  // a rule's mutant may be killed
+  EXPECT_TRUE(s.explained);
+  EXPECT_THROW(Equivalents("/nonexistent/file"), std::runtime_error);
+}
+
+TEST(Score, KilledSurvivedAndEquivalentsAside) {
+  const std::vector<Mutant> ms = {make(kPlain, 0, "killed", Tier::Smoke), make(kPlain, 1, "killed", Tier::Full),
+                                  make(kPlain, 2, "survived"), make(kPlain, 3, "survived"),
+                                  make(kBySpec, 0, "survived"), make(kPlain, 4, "not_run")};
+  const Equivalents equivalent = fromText(ms[3].id() + "  # reads the same value\n");
+  const Scores s = score(ms, equivalent, Tier::Full);
+  EXPECT_EQ(s.total.killed, 2u);
+  EXPECT_EQ(s.total.survived, 1u);
+  EXPECT_EQ(s.total.equivalent, 2u);  // declared + by specification
+  EXPECT_NEAR(s.total.percent(), 66.67, 0.01);
+  EXPECT_EQ(s.families.at("hint.bits").equivalent, 1u);
+  EXPECT_EQ(s.killedByTier.at(Tier::Smoke), 1u);
+  EXPECT_EQ(s.killedByTier.at(Tier::Default), 1u);
+  EXPECT_EQ(s.killedByTier.at(Tier::Full), 2u);
+  EXPECT_FALSE(s.complete);   // one not run
+  EXPECT_FALSE(s.explained);  // site 2 survives unexplained
+  EXPECT_EQ(s.survivors.size(), 3u);
+  EXPECT_TRUE(s.findings.empty());
+}
+
+TEST(Score, KillsOfEquivalentMutantsAreFindings) {
+  const std::vector<Mutant> ms = {make(kBySpec, 0, "killed"), make(kPlain, 0, "killed"), make(kPlain, 1, "killed")};
+  const Equivalents equivalent = fromText(ms[1].id() + "  # same value\n" + ms[2].id() + "  # either: undefined\n");
+  const Scores s = score(ms, equivalent, Tier::Full);
+  ASSERT_EQ(s.findings.size(), 2u);  // the by-spec one and the declared one; "either" may be killed
+  EXPECT_NE(s.findings[0].find("equivalent by specification but killed"), std::string::npos);
+  EXPECT_NE(s.findings[1].find(ms[1].id()), std::string::npos);
+  EXPECT_EQ(s.total.killed, 2u);  // a by-spec kill is no score
+}
+
+TEST(Score, TiersAboveTheRunsAreNotReported) {
+  const Scores s = score({make(kPlain, 0, "killed", Tier::Smoke)}, Equivalents(), Tier::Smoke);
+  EXPECT_EQ(s.killedByTier.size(), 1u);
+}
+
+TEST(Score, WilsonIntervalMatchesHandComputedValues) {
+  // p = 0.95, n = 100: center (0.95 + 1.92/100) / 1.0384 = 0.9334, half-width 0.0451.
+  const Interval i = wilson95(95, 100);
+  EXPECT_NEAR(i.low, 88.83, 0.02);
+  EXPECT_NEAR(i.high, 97.85, 0.02);
+  const Interval all = wilson95(50, 50);  // no survivor seen is not proof of none
+  EXPECT_NEAR(all.high, 100.0, 1e-9);
+  EXPECT_NEAR(all.low, 92.87, 0.02);
+  EXPECT_EQ(wilson95(0, 0).low, 0.0);
+}
+
+}  // namespace
+}  // namespace ser::mutation
