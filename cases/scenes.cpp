@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "framework/capture/capture.h"
+#include "framework/capture/ray_builtins.h"
 #include "framework/compare/error_stats.h"
 #include "framework/compare/expectations.h"
 #include "framework/core/case.h"
@@ -17,8 +18,6 @@
 
 namespace ser {
 namespace {
-
-bool bitEqual(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 bool isProcedural(const Scene& scene, const CaptureRecord& r) {
   if (r.instanceId >= scene.instances.size()) return false;
@@ -54,27 +53,6 @@ void addErrors(ErrorStats& stats, const HitRecord& e, const HitRecord& g, const 
   }
 }
 
-// The ray-level built-ins are the ray's own arguments, passed through unchanged.
-void checkRayBuiltins(Expectations& expect, size_t i, const Ray& ray, const CaptureRecord& r) {
-  expect.equalHex(i, "gl_IncomingRayFlagsEXT", ray.flags, r.rayFlags);
-  expect.check();
-  if (!bitEqual(r.tMin, ray.tMin)) expect.mismatch(i, "gl_RayTminEXT", "expected " + std::to_string(ray.tMin) + ", got " + std::to_string(r.tMin));
-  const float* want[2] = {&ray.origin.x, &ray.direction.x};
-  const float* got[2] = {r.worldOrigin, r.worldDirection};
-  const char* names[2] = {"gl_WorldRayOriginEXT", "gl_WorldRayDirectionEXT"};
-  for (int v = 0; v < 2; ++v)
-    for (int k = 0; k < 3; ++k) {
-      expect.check();
-      if (!bitEqual(got[v][k], want[v][k]))
-        expect.mismatch(i, std::string(names[v]) + "[" + std::to_string(k) + "]",
-                        "expected " + std::to_string(want[v][k]) + ", got " + std::to_string(got[v][k]));
-    }
-  expect.check();
-  const float tMax = r.shader == kCaptureHit ? r.t : ray.tMax;  // in closest-hit, tMax is the hit's t
-  if (!bitEqual(r.tMax, tMax))
-    expect.mismatch(i, "gl_RayTmaxEXT", "expected " + std::to_string(tMax) + ", got " + std::to_string(r.tMax));
-}
-
 Result runScene(Session& session, const Scene& scene) {
   const std::vector<CaptureRecord> records = captureScene(session, scene);
   Expectations expect;
@@ -98,7 +76,7 @@ Result runScene(Session& session, const Scene& scene) {
       expect.mismatch(i, "shader", "record not written (" + std::to_string(r.shader) + ")");
       continue;
     }
-    checkRayBuiltins(expect, i, ray, r);
+    checkRayBuiltins(expect, i, ray, r, ray.flags, ray.tMax);
     const HitRecord got = toHitRecord(r, isProcedural(scene, r));
     hits += got.hit;
     std::string why;

@@ -89,6 +89,8 @@ RayExpectation expectationFor(const ProbeKey& key, const Scene& scene, size_t i,
   const RayOutcome& outcome = expected.outcome;
   RayExpectation e;
   probeCondition(key.stage, ray, outcome, e.probed, e.mayProbe);
+  e.flagsEncoded = !(key.dialect == Dialect::Nv && key.construct == Construct::RecordMiss) &&
+                   key.construct != Construct::RecordHit && key.construct != Construct::RecordHitWithIndex;
   switch (key.construct) {
     case Construct::RecordEmpty: e.kind = ObjectKind::Empty; return e;
     case Construct::RecordMiss:

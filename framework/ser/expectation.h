@@ -21,6 +21,7 @@ struct RayExpectation {
   Tolerances tol;
   bool exactTMax = false;  // record-hit passes t itself as tMax: it must come back bit-exact
   float tMax = 0;          // when exactTMax, or for a miss
+  bool flagsEncoded = true;  // the construction took ray flags (not NV record-hit or record-miss)
 };
 
 // The record-hit inputs of every ray: the reference's hit for rays with exactly one acceptable outcome

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "framework/capture/ray_builtins.h"
 #include "framework/reference/outcome.h"
 
 namespace ser {
@@ -65,6 +66,12 @@ void checkPayload(const CheckInput& in, Expectations& e) {
   e.equalHex(in.index, "execute payload tail after the execute", ran ? (kPayloadTail | record) : 0, in.got.payloadTail);
 }
 
+// The flags the executed shader must see: the ray's, where the construction took them.
+std::optional<uint32_t> flagsOf(const CheckInput& in) {
+  return in.expect.flagsEncoded ? std::optional<uint32_t>(in.ray.flags) : std::nullopt;
+}
+
+// The executed shader runs for the ray the object holds: its ray built-ins too (ray_builtins.h).
 void checkExecute(const CheckInput& in, Expectations& e, ErrorStats& s) {
   checkPayload(in, e);
   const CaptureRecord& x = in.executed;
@@ -75,7 +82,9 @@ void checkExecute(const CheckInput& in, Expectations& e, ErrorStats& s) {
       return;
     case ObjectKind::Miss:
       e.equal(in.index, "executed shader (2: miss)", kCaptureMiss, x.shader);
-      if (x.shader == kCaptureMiss) e.equal(in.index, "executed miss record", in.expect.expected.missIndex, x.shaderRecord);
+      if (x.shader != kCaptureMiss) return;
+      e.equal(in.index, "executed miss record", in.expect.expected.missIndex, x.shaderRecord);
+      checkRayBuiltins(e, in.index, in.ray, x, flagsOf(in), in.expect.tMax);
       return;
     case ObjectKind::Hit: {
       e.equal(in.index, "executed shader (1: closest-hit)", kCaptureHit, x.shader);
@@ -84,6 +93,7 @@ void checkExecute(const CheckInput& in, Expectations& e, ErrorStats& s) {
       std::string why;
       e.check();
       if (!matches(in.expect.expected, got, in.expect.tol, &why)) e.mismatch(in.index, "executed closest-hit built-ins", why);
+      checkRayBuiltins(e, in.index, in.ray, x, flagsOf(in), 0.0f);
       s.add("executed_t", in.expect.expected.t, got.t, in.expect.tol.t, std::fabs(in.expect.expected.t));
       return;
     }
