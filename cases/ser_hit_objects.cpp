@@ -132,14 +132,18 @@ std::vector<Case> hitObjectFamily() {
             cases.push_back({name, probeFeatures(dialect, construct), fromQuerySupport(construct),
                              [key, data, &g](Session& s) { return runGetters(s, key, *data, {&g}); }});
             // Execute with a payload of another type and location than the trace's (ray generation, where
-            // no primary trace fixes the payload type): the executed shader must see and fill that one.
+            // no primary trace fixes the payload type): the executed shader must see and fill that one, and
+            // the object must be what it is with the usual payload (every getter of its kind is checked).
             if (std::string(g.name) == "execute" && stage == Stage::Raygen && !isFromQuery(construct)) {
               ProbeKey other = key;
               other.otherPayload = true;
+              std::vector<const Getter*> all;
+              for (const Getter& each : hitObjectGetters())
+                if (!(each.extOnly && dialect != Dialect::Ext) && (each.kinds & kinds)) all.push_back(&each);
               cases.push_back({std::string("ser.") + dialectName(dialect) + "." + constructName(construct) +
                                    ".execute_other_payload_type." + stageName(stage) + "." + d->scene->name,
                                probeFeatures(dialect, construct), nullptr,
-                               [other, data, &g](Session& s) { return runGetters(s, other, *data, {&g}); }});
+                               [other, data, all](Session& s) { return runGetters(s, other, *data, all); }});
             }
           }
         }
@@ -161,7 +165,8 @@ bool coreScene(const Scene& s) {
 // ser.<dialect>.reorder.hit_object.{two_hit_objects,both_payloads}.<scene>: a second object, or words in both
 // payloads, live across the reorder, checked with every getter.
 // ser.<dialect>.reorder.hit_object.<form>.bits_<N>.<hint>: the hinted forms, every bit count 0..32 and
-// every hint kind (fixed patterns and values from the hit), all getters at once on the multi_instance scene.
+// every hint kind (fixed patterns and values from the hit), all getters at once on mixed_triangles_aabbs
+// (triangles and spheres, three instances, two geometries: every executed shader and every getter is seen).
 std::vector<Case> reorderHitObjectFamily() {
   std::vector<Case> cases;
   std::vector<const Getter*> all;
@@ -176,7 +181,7 @@ std::vector<Case> reorderHitObjectFamily() {
       for (const auto& d : sceneData()) {
         const SceneData* data = d.get();
         if (probeReorderHasHint(r)) {
-          if (d->scene->name != "multi_instance") continue;
+          if (d->scene->name != "mixed_triangles_aabbs") continue;
           for (uint32_t bits = 0; bits <= 32; ++bits)
             for (ProbeHint h : {ProbeHint::Zero, ProbeHint::AllOnes, ProbeHint::AboveBits, ProbeHint::Uniform,
                                 ProbeHint::PerLane, ProbeHint::InstanceId, ProbeHint::GeometryIndex, ProbeHint::SbtRecord})

@@ -78,6 +78,7 @@ struct WidePayload {
 // The execute payload's type and location (framework/ser/probe.cpp: ProbeKey::otherPayload).
 #define ExecPayload ${EXEC_PAYLOAD}
 #define EXEC_LOCATION ${EXEC_LOCATION}
+// Probe ${PROBE_KEY}.
 #define PROBE_HITS ${PROBE_HITS}
 #define PROBE_MISSES ${PROBE_MISSES}
 // The tail the executed shader leaves: set once; a second execution of one object (a driver running an
@@ -102,6 +103,14 @@ layout(location = 0) hitObjectAttribute vec2 triangleAttributes;
 layout(location = 1) hitObjectAttribute vec3 sphereAttributes;
 
 bool isTriangleKind(uint kind) { return kind == 0xFEu || kind == 0xFFu; }
+// Whether h is a hit or a miss, asking only about the kinds the construction can make.
+#if PROBE_HITS && PROBE_MISSES
+#define HIT_OR_MISS(h) (hoIsHit(h) || hoIsMiss(h))
+#elif PROBE_HITS
+#define HIT_OR_MISS(h) hoIsHit(h)
+#else
+#define HIT_OR_MISS(h) hoIsMiss(h)
+#endif
 
 void recordGetters(uint i, HitObject h) {
   HitObjectRecord p;
@@ -115,7 +124,7 @@ void recordGetters(uint i, HitObject h) {
   // Getters are only defined for what was encoded: nothing for an empty object, ray values and the SBT
   // record for a miss, everything for a hit.
 #if PROBE_HITS || PROBE_MISSES
-  if (hoIsHit(h) || hoIsMiss(h)) {
+  if (HIT_OR_MISS(h)) {
     p.tMin = hoGetRayTMin(h);
     p.tMax = hoGetRayTMax(h);
     p.worldOrigin = hoGetWorldRayOrigin(h);

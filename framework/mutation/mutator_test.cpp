@@ -15,6 +15,7 @@
 
 #include "framework/mutation/mutator.h"
 #include "framework/mutation/score.h"
+#include "framework/vk/shader_program.h"
 #include "framework/ser/activity.h"
 #include "framework/ser/probe.h"
 #include "framework/ser/reorder.h"
@@ -705,35 +706,77 @@ TEST(Mutator, DescribeSiteNamesTheFunctionAndTheValue) {
   EXPECT_EQ(describeSite(chit, ulp, 1000).function, "");  // no such site
 }
 
-// The NV run's rules (nv_equivalents.txt) on real modules: the hint's getters and the 4ulp of toleranced
-// values are covered; the same getters where the probe records them, and exact values, are not.
-TEST(Mutator, NvEquivalenceRulesCoverOnlyTheirClasses) {
-  const Equivalents rules(SER_NV_EQUIVALENTS);
-  const ProbeKey key{Dialect::Nv, Construct::Trace, Stage::Raygen, ProbeReorder::ThreadHint};
-  const Words rgen = compileProbe(key);
-  const auto mutant = [&](const std::string& id, size_t site) {
-    static std::deque<Operator> ops;  // kept alive (a deque does not move them): Mutant points at its operator
-    ops.push_back(find(id));
-    Mutant m{"ser_probe.rgen [CONSTRUCT=#ca641ce1, DIALECT=NV]", &ops.back(), site};
-    const SiteInfo info = describeSite(rgen, ops.back(), site);
-    m.function = info.function;
-    m.what = info.what;
-    return m;
-  };
-  const std::string index = "getter.index:GetInstanceIdNV->GetPrimitiveIndexNV";
-  size_t inHint = 0, inRecord = 0;
-  for (size_t k = 0; k < countSites(rgen, find(index)); ++k) {
-    const Mutant m = mutant(index, k);
-    (rules.why(m) ? inHint : inRecord) += 1;
-    EXPECT_EQ(rules.why(m) != nullptr, m.function == "hintFor") << m.key();
+// The NV run's rules (nv_equivalents.txt) on real modules, named as the suite names them: each rule covers
+// its class and nothing beside it.
+class NvRules : public testing::Test {
+ protected:
+  // Every mutant of operator `id` in shader `index` of the probe `key`, described as ser-mutate does.
+  std::vector<Mutant> mutants(const ProbeKey& key, size_t index, const std::string& id) {
+    const ProbeShader shader = probeShaders(key)[index];
+    const Words spirv = compileGlsl(instantiateFile(shader.file, shader.subs), shader.stage, shader.file);
+    ops_.push_back(find(id));
+    std::vector<Mutant> out;
+    for (size_t site = 0; site < countSites(spirv, ops_.back()); ++site) {
+      Mutant m{moduleName(shader.file, shader.subs), &ops_.back(), site};
+      const SiteInfo info = describeSite(spirv, ops_.back(), site);
+      m.function = info.function;
+      m.what = info.what;
+      out.push_back(m);
+    }
+    return out;
   }
-  EXPECT_EQ(inHint, 1u);
-  EXPECT_EQ(inRecord, 1u);
-  EXPECT_NE(rules.why(mutant("float.ulp:4ulp", 7)), nullptr);      // GetWorldToObjectNV
-  EXPECT_EQ(rules.why(mutant("float.ulp:4ulp", 0)), nullptr);      // GetRayTMinNV: bit-exact
-  EXPECT_EQ(rules.why(mutant("float.ulp:rel1e-3", 7)), nullptr);   // 1e-3 is beyond every bound
-  Mutant empty{"ser_probe.rgen [CONSTRUCT=hoRecordEmpty(h);, DIALECT=NV]", &allOperators().front(), 0};
-  EXPECT_EQ(rules.why(empty), nullptr);  // a built-in swap, not an execute
+  // The sites of `id` the rules cover, and those they do not.
+  std::pair<std::set<size_t>, std::set<size_t>> split(const ProbeKey& key, size_t index, const std::string& id) {
+    std::set<size_t> covered, not_covered;
+    for (const Mutant& m : mutants(key, index, id)) (rules_.why(m) ? covered : not_covered).insert(m.site);
+    return {covered, not_covered};
+  }
+  const Equivalents rules_{SER_NV_EQUIVALENTS};
+  std::deque<Operator> ops_;  // a deque does not move its elements: Mutant points at its operator
+};
+
+TEST_F(NvRules, HintGettersAndToleranced4UlpOnly) {
+  const ProbeKey hinted{Dialect::Nv, Construct::Trace, Stage::Raygen, ProbeReorder::ThreadHint};
+  // GetInstanceId: once where the probe records it, once in hintFor.
+  const auto [hint, recorded] = split(hinted, 0, "getter.index:GetInstanceIdNV->GetPrimitiveIndexNV");
+  EXPECT_EQ(hint.size(), 1u);
+  EXPECT_EQ(recorded.size(), 1u);
+  for (const Mutant& m : mutants(hinted, 0, "float.ulp:4ulp"))
+    EXPECT_EQ(rules_.why(m) != nullptr, m.what.find("Object") != std::string::npos) << m.key();
+  for (const Mutant& m : mutants(hinted, 0, "float.ulp:rel1e-3")) EXPECT_EQ(rules_.why(m), nullptr) << m.key();
+}
+
+TEST_F(NvRules, EmptyObjectsExecuteNothingAndAreNeitherHitNorMiss) {
+  const ProbeKey empty{Dialect::Nv, Construct::RecordEmpty, Stage::Raygen};
+  EXPECT_TRUE(split(empty, 0, "execute.repeat:ExecuteShaderNV").second.empty());
+  EXPECT_TRUE(split(empty, 0, "getter.hit_miss:IsHitNV->IsMissNV").second.empty());
+  EXPECT_FALSE(split(empty, 0, "getter.hit_miss:IsHitNV->IsMissNV").first.empty());
+  // Not for a traced object.
+  EXPECT_TRUE(split({Dialect::Nv, Construct::Trace, Stage::Raygen}, 0, "execute.repeat:ExecuteShaderNV").first.empty());
+}
+
+TEST_F(NvRules, TracedObjectsInTheMissStageCoverOnlyHitReads) {
+  const ProbeKey miss{Dialect::Nv, Construct::Trace, Stage::Miss};
+  const size_t rmiss = 1;
+  EXPECT_TRUE(split(miss, rmiss, "getter.index:GetInstanceIdNV->GetPrimitiveIndexNV").second.empty());
+  // IsHit: the state word (site 0) is checked; "hit or miss" (1) and the hit block (2) are covered.
+  EXPECT_EQ(split(miss, rmiss, "getter.hit_miss:IsHitNV->IsMissNV").first, (std::set<size_t>{1, 2}));
+  EXPECT_EQ(split(miss, rmiss, "getter.hit_miss:IsMissNV->IsHitNV").first, std::set<size_t>{});
+  // The world ray is a miss's too: not covered.
+  EXPECT_TRUE(split(miss, rmiss, "getter.origin:GetWorldRayOriginNV->GetObjectRayOriginNV").first.empty());
+  EXPECT_FALSE(split(miss, rmiss, "getter.origin:GetObjectRayOriginNV->GetWorldRayOriginNV").first.empty());
+  for (const Mutant& m : mutants(miss, rmiss, "float.ulp:rel1e-3"))
+    EXPECT_EQ(rules_.why(m) != nullptr, m.what.find("Object") != std::string::npos) << m.key();
+  // The same module of the ray generation stage is not covered.
+  EXPECT_TRUE(split({Dialect::Nv, Construct::Trace, Stage::Raygen}, rmiss,
+                    "getter.index:GetInstanceIdNV->GetPrimitiveIndexNV").first.empty());
+}
+
+TEST_F(NvRules, TracedObjectsInTheClosestHitStageCoverOnlyTheMissHalf) {
+  const ProbeKey hit{Dialect::Nv, Construct::Trace, Stage::ClosestHit};
+  const size_t triangleChit = 2;
+  EXPECT_EQ(split(hit, triangleChit, "getter.hit_miss:IsMissNV->IsHitNV").first, std::set<size_t>{1});
+  EXPECT_TRUE(split(hit, triangleChit, "getter.hit_miss:IsHitNV->IsMissNV").first.empty());
 }
 
 }  // namespace

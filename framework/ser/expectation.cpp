@@ -89,8 +89,9 @@ RayExpectation expectationFor(const ProbeKey& key, const Scene& scene, size_t i,
   const RayOutcome& outcome = expected.outcome;
   RayExpectation e;
   probeCondition(key.stage, ray, outcome, e.probed, e.mayProbe);
-  e.flagsEncoded = !(key.dialect == Dialect::Nv && key.construct == Construct::RecordMiss) &&
-                   key.construct != Construct::RecordHit && key.construct != Construct::RecordHitWithIndex;
+  // An NV hit object carries no ray flags (NV has no flags getter, and its record-miss and record-hit take
+  // none): what an executed shader sees in gl_IncomingRayFlagsEXT is not defined there (the H100 gives 0).
+  e.flagsEncoded = key.dialect == Dialect::Ext;
   switch (key.construct) {
     case Construct::RecordEmpty: e.kind = ObjectKind::Empty; return e;
     case Construct::RecordMiss:
@@ -140,7 +141,12 @@ RayExpectation expectationFor(const ProbeKey& key, const Scene& scene, size_t i,
   return e;
 }
 
-bool constructMakes(Construct c, ObjectKind kind) {
+bool constructMakes(const ProbeKey& key, ObjectKind kind) {
+  const Construct c = key.construct;
+  // Record-hit encodes the reference's hit of rays that certainly hit; the miss shader probes rays that
+  // missed: there every object stays empty.
+  if ((c == Construct::RecordHit || c == Construct::RecordHitWithIndex) && key.stage == Stage::Miss)
+    return kind == ObjectKind::Empty;
   switch (c) {
     case Construct::RecordEmpty: return kind == ObjectKind::Empty;
     case Construct::RecordMiss: return kind == ObjectKind::Miss;

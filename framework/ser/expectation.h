@@ -35,9 +35,9 @@ std::vector<HitInput> recordHitInputs(const Scene& scene, const std::vector<Expe
 RayExpectation expectationFor(const ProbeKey& key, const Scene& scene, size_t i, const ExpectedRay& expected,
                               const HitInput& input, const HitObjectRecord& got);
 
-// Whether construction `c` can make an object of `kind` (certainKind never says otherwise). The probe
-// compiles out the getters and executed shaders of the kinds it cannot make.
-bool constructMakes(Construct c, ObjectKind kind);
+// Whether the probe's construction, in its stage, can make an object of `kind` (certainKind never says
+// otherwise). The probe compiles out the getters and executed shaders of the kinds it cannot make.
+bool constructMakes(const ProbeKey& key, ObjectKind kind);
 
 // Cheap generation-time view: which object kinds ray i certainly produces in this probe (Unknown when it
 // depends on float precision or traversal order, or when the probe may not run).

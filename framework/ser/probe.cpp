@@ -235,8 +235,10 @@ std::vector<ProbeShader> probeShaders(const ProbeKey& key) {
                           {"EXECUTE", execute},
                           // What the construction can make: the getters and executed shaders of the others
                           // are compiled out (dead code would only add mutants no case can kill).
-                          {"PROBE_HITS", constructMakes(key.construct, ObjectKind::Hit) ? "1" : "0"},
-                          {"PROBE_MISSES", constructMakes(key.construct, ObjectKind::Miss) ? "1" : "0"}};
+                          {"PROBE_HITS", constructMakes(key, ObjectKind::Hit) ? "1" : "0"},
+                          {"PROBE_MISSES", constructMakes(key, ObjectKind::Miss) ? "1" : "0"},
+                          // The probe in the module's name (mutant ids, equivalence rules): "nv.trace.miss".
+                          {"PROBE_KEY", key.name()}};
   auto with = [&](const char* point, bool on) {
     Substitutions s = common;
     s[point] = on ? "1" : "0";

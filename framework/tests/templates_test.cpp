@@ -37,7 +37,7 @@ TEST(Templates, IncludesAreExpandedBeforeSubstitution) {
                                                               {"REORDER", ""}, {"EXECUTE", ""},
                                                               {"EXEC_PAYLOAD", "ProbePayload"}, {"EXEC_LOCATION", "2"},
                                                               {"PROBE_EXTENSIONS", ""}, {"PROBE_HITS", "1"},
-                                                              {"PROBE_MISSES", "1"},
+                                                              {"PROBE_MISSES", "1"}, {"PROBE_KEY", "nv.test"},
                                                               {"PROBE_IN_RAYGEN", "1"}});
   EXPECT_NE(text.find("/*made*/"), std::string::npos);
   EXPECT_EQ(text.find("#include \"ser_probe.glsl\""), std::string::npos);

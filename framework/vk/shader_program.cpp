@@ -19,12 +19,16 @@ std::string shown(const std::string& value) {
 
 }  // namespace
 
-uint32_t addShader(RtPipelineDesc& desc, VkShaderStageFlagBits stage, const std::string& file,
-                   const Substitutions& subs) {
+std::string moduleName(const std::string& file, const Substitutions& subs) {
   std::string name = file;
   for (const auto& [k, v] : subs) name += (name == file ? " [" : ", ") + k + "=" + shown(v);
   if (!subs.empty()) name += "]";
-  return desc.add(stage, compileGlsl(instantiateFile(file, subs), stage, name));
+  return name;
+}
+
+uint32_t addShader(RtPipelineDesc& desc, VkShaderStageFlagBits stage, const std::string& file,
+                   const Substitutions& subs) {
+  return desc.add(stage, compileGlsl(instantiateFile(file, subs), stage, moduleName(file, subs)));
 }
 
 }  // namespace ser
