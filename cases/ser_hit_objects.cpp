@@ -164,9 +164,9 @@ bool coreScene(const Scene& s) {
 // functionally invisible; TraceRay + ReorderThread + ExecuteShader equals traceRayEXT).
 // ser.<dialect>.reorder.hit_object.{two_hit_objects,both_payloads}.<scene>: a second object, or words in both
 // payloads, live across the reorder, checked with every getter.
-// ser.<dialect>.reorder.hit_object.<form>.bits_<N>.<hint>: the hinted forms, every bit count 0..32 and
-// every hint kind (fixed patterns and values from the hit), all getters at once on mixed_triangles_aabbs
-// (triangles and spheres, three instances, two geometries: every executed shader and every getter is seen).
+// ser.<dialect>.reorder.hit_object.<form>.bits_<N>.<hint>.<scene>: the hinted forms, every bit count 0..32 and
+// every hint kind (fixed patterns and values from the hit), all getters at once, on multi_instance (transformed
+// triangle instances) and mixed_triangles_aabbs (spheres beside triangles: the other executed shader).
 std::vector<Case> reorderHitObjectFamily() {
   std::vector<Case> cases;
   std::vector<const Getter*> all;
@@ -181,11 +181,12 @@ std::vector<Case> reorderHitObjectFamily() {
       for (const auto& d : sceneData()) {
         const SceneData* data = d.get();
         if (probeReorderHasHint(r)) {
-          if (d->scene->name != "mixed_triangles_aabbs") continue;
+          if (d->scene->name != "multi_instance" && d->scene->name != "mixed_triangles_aabbs") continue;
           for (uint32_t bits = 0; bits <= 32; ++bits)
             for (ProbeHint h : {ProbeHint::Zero, ProbeHint::AllOnes, ProbeHint::AboveBits, ProbeHint::Uniform,
                                 ProbeHint::PerLane, ProbeHint::InstanceId, ProbeHint::GeometryIndex, ProbeHint::SbtRecord})
-              cases.push_back({prefix + "bits_" + std::to_string(bits) + "." + probeHintName(h), features, nullptr,
+              cases.push_back({prefix + "bits_" + std::to_string(bits) + "." + probeHintName(h) + "." + d->scene->name,
+                               features, nullptr,
                                [key, data, all, h, bits](Session& s) { return runGetters(s, key, *data, all, h, bits); }});
           continue;
         }

@@ -121,12 +121,20 @@ bool Report::writeJson(const std::string& path, const Baseline* baseline) const 
 }
 
 void Report::printErrors(std::ostream& out) const {
+  // Cases that did not pass (a QualityWarning beyond float precision, a failure) would only show their own
+  // error there: the table is of the passing cases, what a driver does within the bounds.
   ErrorStats all;
-  for (const auto& r : records_)
-    if (r.result.errors) all.merge(*r.result.errors);
+  size_t left = 0;
+  for (const auto& r : records_) {
+    if (!r.result.errors) continue;
+    if (r.result.status == Status::Pass) all.merge(*r.result.errors);
+    else ++left;
+  }
   // ULPs and relative error are against the field's magnitude scale (error_stats.h); "tolerance" is the
   // bound of the sample that came closest to its bound, "err there" that sample's error, "of tol" the ratio.
-  out << "\nLargest error per field against the reference (all cases; ulp and rel against the field's scale)\n";
+  out << "\nLargest error per field against the reference (passing cases; ulp and rel against the field's scale";
+  if (left) out << "; " << left << " cases that did not pass left out";
+  out << ")\n";
   char line[200];
   std::snprintf(line, sizeof line, "%-18s %11s %10s %10s %11s %11s %9s %9s\n", "field", "max abs", "max ulps",
                 "max rel", "tolerance", "err there", "of tol", "samples");

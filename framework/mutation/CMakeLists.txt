@@ -27,3 +27,12 @@ set_tests_properties(mutation/scene_capture_smoke PROPERTIES TIMEOUT 300
 add_test(NAME mutation/sigterm_writes_scores COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sigterm_test.sh $<TARGET_FILE:ser-mutate>)
 set_tests_properties(mutation/sigterm_writes_scores PROPERTIES TIMEOUT 60
   ENVIRONMENT "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json")
+
+# The H100 run's mutants (baselines/nvidia-580-mutate.json, a random sample: README "Mutation score") scored
+# again with the current rules (nv_equivalents.txt): what the README reports, and a change of the rules shows
+# here. No device: which mutants were killed is the run's record.
+add_test(NAME mutation/h100_sample_rescored
+  COMMAND ser-mutate --rescore ${PROJECT_SOURCE_DIR}/baselines/nvidia-580-mutate.json
+    --equivalent ${CMAKE_CURRENT_SOURCE_DIR}/nv_equivalents.txt)
+set_tests_properties(mutation/h100_sample_rescored PROPERTIES
+  PASS_REGULAR_EXPRESSION "638 killed     4 survived   135 equivalent.*overall score 99.4%, 95% interval 98.4% to 99.8%")

@@ -183,6 +183,55 @@ std::vector<Mutant> candidates(const Discovery& d, const ser::CaseFilter& module
   return out;
 }
 
+// --rescore FILE: the scores of a run's --json again, with the current --equivalent rules (what counts as
+// equivalent is analysis; which mutants the run killed is measurement, kept as it was).
+int rescore(const std::string& path, const Equivalents& equivalent, const std::string& json) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  nlohmann::json run;
+  try {
+    run = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path + ": not a ser-mutate --json file: " + e.what());
+  }
+  const ser::Tier tier = ser::parseTier(run.value("tier", "full")).value_or(ser::Tier::Full);
+  std::vector<Mutant> mutants;
+  for (const auto& m : run.at("mutants")) {
+    const std::string op = m.at("family").get<std::string>() + ":" + m.at("operator").get<std::string>();
+    const auto it = std::find_if(allOperators().begin(), allOperators().end(), [&](const Operator& o) { return o.id() == op; });
+    if (it == allOperators().end()) throw std::runtime_error(path + ": unknown operator " + op);
+    Mutant x{m.at("module"), &*it, m.at("site").get<size_t>(), m.at("outcome")};
+    x.killer = m.value("killed_by", "");
+    x.message = m.value("message", "");
+    x.function = m.value("function", "");
+    x.what = m.value("what", "");
+    if (!x.killer.empty()) x.killerTier = x.killer.front() == '(' ? ser::Tier::Smoke : ser::tierOf(x.killer);
+    mutants.push_back(std::move(x));
+  }
+  const Scores scores = score(mutants, equivalent, tier);
+  std::cout << "ser-mutate: " << path << " (" << run.value("device", "?") << ", " << mutants.size()
+            << " mutants) rescored with " << (equivalent.path().empty() ? "no rules" : equivalent.path()) << "\n";
+  printScores(std::cout, scores, equivalent);
+  const size_t scored = scores.total.killed + scores.total.survived;
+  const Interval ci = wilson95(scores.total.killed, scored);
+  char line[160];
+  std::snprintf(line, sizeof line, "overall score %.1f%%, 95%% interval %.1f%% to %.1f%%%s\n", scores.total.percent(),
+                ci.low, ci.high, run.value("sampled", false) ? " (a random sample of the run's candidates)" : "");
+  std::cout << line;
+  if (!json.empty()) {
+    nlohmann::json j = scoresJson(mutants, scores, equivalent);
+    for (const char* key : {"device", "tier", "filter", "modules", "operators", "cases", "modules_used", "candidates",
+                            "examined", "invalid_mutants", "seed", "jobs", "sampled", "seconds"})
+      if (run.contains(key)) j[key] = run[key];
+    j["score_interval95"] = {ci.low, ci.high};
+    j["rescored_from"] = path;
+    std::ofstream out(json);
+    out << j.dump(2) << "\n";
+    if (!out) throw std::runtime_error("cannot write " + json);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -214,6 +263,10 @@ int main(int argc, char** argv) {
   app.add_option("--max-mutants", maxMutants, "score a random sample of N mutants (default: all)");
   app.add_option("--seconds", seconds, "start no mutant after S seconds: a random sample of what fits (default: no limit)");
   app.add_flag("--list", list, "list the valid mutants and exit");
+  std::string rescoreFile;
+  app.add_option("--rescore", rescoreFile,
+                 "score the mutants of an earlier --json FILE again with the current --equivalent rules (no device)")
+      ->type_name("FILE");
   CLI11_PARSE(app, argc, argv);
   if (filter.empty()) filter = kTiers.at(tier).filter;
   if (modules.empty()) modules = kTiers.at(tier).modules;
@@ -238,6 +291,7 @@ int main(int argc, char** argv) {
 
   try {
     const Equivalents equivalent = equivalentFile.empty() ? Equivalents() : Equivalents(equivalentFile);
+    if (!rescoreFile.empty()) return rescore(rescoreFile, equivalent, json);
     // The device, from one worker: no device is exit 3 before anything else runs.
     std::string deviceName, noDevice;
     runPool(

@@ -751,8 +751,14 @@ TEST_F(NvRules, EmptyObjectsExecuteNothingAndAreNeitherHitNorMiss) {
   EXPECT_TRUE(split(empty, 0, "execute.repeat:ExecuteShaderNV").second.empty());
   EXPECT_TRUE(split(empty, 0, "getter.hit_miss:IsHitNV->IsMissNV").second.empty());
   EXPECT_FALSE(split(empty, 0, "getter.hit_miss:IsHitNV->IsMissNV").first.empty());
-  // Not for a traced object.
+  // Record-hit in the miss stage makes only empty objects too; a traced object is no empty one.
+  EXPECT_TRUE(split({Dialect::Nv, Construct::RecordHit, Stage::Miss}, 1, "execute.skip:ExecuteShaderNV").second.empty());
   EXPECT_TRUE(split({Dialect::Nv, Construct::Trace, Stage::Raygen}, 0, "execute.repeat:ExecuteShaderNV").first.empty());
+  // The other-payload probe's key is long; it must still be named, not hashed, for the rules to see it.
+  const ProbeKey other{Dialect::Nv, Construct::RecordHitWithIndex, Stage::Raygen, ProbeReorder::None, true};
+  EXPECT_NE(moduleName(probeShaders(other)[0].file, probeShaders(other)[0].subs)
+                .find("PROBE_KEY=nv.record_hit_with_index.raygen.other_payload"),
+            std::string::npos);
 }
 
 TEST_F(NvRules, TracedObjectsInTheMissStageCoverOnlyHitReads) {
@@ -762,9 +768,14 @@ TEST_F(NvRules, TracedObjectsInTheMissStageCoverOnlyHitReads) {
   // IsHit: the state word (site 0) is checked; "hit or miss" (1) and the hit block (2) are covered.
   EXPECT_EQ(split(miss, rmiss, "getter.hit_miss:IsHitNV->IsMissNV").first, (std::set<size_t>{1, 2}));
   EXPECT_EQ(split(miss, rmiss, "getter.hit_miss:IsMissNV->IsHitNV").first, std::set<size_t>{});
-  // The world ray is a miss's too: not covered.
-  EXPECT_TRUE(split(miss, rmiss, "getter.origin:GetWorldRayOriginNV->GetObjectRayOriginNV").first.empty());
   EXPECT_FALSE(split(miss, rmiss, "getter.origin:GetObjectRayOriginNV->GetWorldRayOriginNV").first.empty());
+  // The world ray read as the object ray: covered only where every object is a miss ("either": the object
+  // ray of a miss is undefined, NVIDIA's is the world ray), not where hits are probed too.
+  EXPECT_TRUE(split(miss, rmiss, "getter.origin:GetWorldRayOriginNV->GetObjectRayOriginNV").second.empty());
+  EXPECT_TRUE(split({Dialect::Nv, Construct::Trace, Stage::Raygen}, 0,
+                    "getter.origin:GetWorldRayOriginNV->GetObjectRayOriginNV").first.empty());
+  EXPECT_FALSE(split({Dialect::Nv, Construct::RecordMiss, Stage::Raygen}, 0,
+                     "getter.direction:GetWorldRayDirectionNV->GetObjectRayDirectionNV").first.empty());
   for (const Mutant& m : mutants(miss, rmiss, "float.ulp:rel1e-3"))
     EXPECT_EQ(rules_.why(m) != nullptr, m.what.find("Object") != std::string::npos) << m.key();
   // The same module of the ray generation stage is not covered.
@@ -774,9 +785,20 @@ TEST_F(NvRules, TracedObjectsInTheMissStageCoverOnlyHitReads) {
 
 TEST_F(NvRules, TracedObjectsInTheClosestHitStageCoverOnlyTheMissHalf) {
   const ProbeKey hit{Dialect::Nv, Construct::Trace, Stage::ClosestHit};
-  const size_t triangleChit = 2;
+  const size_t rmiss = 1, triangleChit = 2;
   EXPECT_EQ(split(hit, triangleChit, "getter.hit_miss:IsMissNV->IsHitNV").first, std::set<size_t>{1});
   EXPECT_TRUE(split(hit, triangleChit, "getter.hit_miss:IsHitNV->IsMissNV").first.empty());
+  // Its miss shader's capture code, and the 4ulp of a hit's tMax (= t, toleranced), but not of tMin.
+  EXPECT_TRUE(split(hit, rmiss, "builtin.t_range:RayTmin->RayTmax").second.empty());
+  for (const Mutant& m : mutants(hit, triangleChit, "float.ulp:4ulp"))
+    if (m.function == "recordGetters") {
+      EXPECT_EQ(rules_.why(m) != nullptr, m.what.find("Object") != std::string::npos || m.what == "GetRayTMaxNV") << m.key();
+    }
+  // In the miss stage, the closest-hit's capture code.
+  EXPECT_TRUE(split({Dialect::Nv, Construct::Trace, Stage::Miss}, triangleChit, "builtin.index:InstanceId->PrimitiveId")
+                  .second.empty());
+  EXPECT_TRUE(split({Dialect::Nv, Construct::Trace, Stage::Raygen}, triangleChit, "builtin.index:InstanceId->PrimitiveId")
+                  .first.empty());
 }
 
 }  // namespace

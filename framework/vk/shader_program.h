@@ -14,7 +14,8 @@ namespace ser {
 uint32_t addShader(RtPipelineDesc& desc, VkShaderStageFlagBits stage, const std::string& file,
                    const Substitutions& subs = {});
 
-// That name: "<file> [KEY=value, ...]", values longer than 32 characters or of several lines as "#<xxh32>".
+// That name: "<file> [KEY=value, ...]"; a value of several lines, or longer than 32 characters and with a
+// space (code) or longer than 64, as "#<xxh32>".
 std::string moduleName(const std::string& file, const Substitutions& subs);
 
 }  // namespace ser

@@ -1,6 +1,9 @@
 // The runner's pure parts: the image hook of the HTML report (PNG through libpng, read back here), the
-// child message framing, XML escaping.
+// child message framing, XML escaping, the --measure table.
 #include <png.h>
+
+#include <memory>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -8,6 +11,8 @@
 #include "runner/html_report.h"
 #include "runner/junit_report.h"
 #include "runner/png_image.h"
+#include "framework/compare/error_stats.h"
+#include "runner/report.h"
 
 namespace ser {
 namespace {
@@ -108,6 +113,28 @@ TEST(MessageReader, AStraySeparatorIsOutput) {
 }
 
 TEST(Junit, EscapesMarkup) { EXPECT_EQ(xmlEscape("a<b & \"c\"\x01"), "a&lt;b &amp; &quot;c&quot;?"); }
+
+// The --measure table is of the passing cases: a QualityWarning beyond float precision would show only
+// its own (unbounded) error.
+TEST(Report, MeasureTableLeavesOutCasesThatDidNotPass) {
+  Report report(nlohmann::json::object(), false);
+  auto withError = [](Status status, double err) {
+    CaseRecord r;
+    r.name = status == Status::Pass ? "a.pass" : "b.warning";
+    r.result.status = status;
+    auto stats = std::make_shared<ErrorStats>();
+    stats->add("t", 1.0, 1.0 + err, 1e-5, 1.0);
+    r.result.errors = stats;
+    return r;
+  };
+  report.add(withError(Status::Pass, 2e-6));
+  report.add(withError(Status::QualityWarning, 5.0));
+  std::ostringstream out;
+  report.printErrors(out);
+  EXPECT_NE(out.str().find("1 cases that did not pass left out"), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("2e-06"), std::string::npos) << out.str();
+  EXPECT_EQ(out.str().find(" 5 "), std::string::npos) << out.str();
+}
 
 }  // namespace
 }  // namespace ser
