@@ -6,7 +6,8 @@
 # mode on the smoke tier. A step stopped by its cap still writes what it has: ser-suite handles SIGTERM by
 # writing the results of the cases that ended, ser-mutate by printing and writing the scores of the mutants
 # that ran (the one running is given 30 s to end before SIGKILL).
-# Caps: ALL_STARTUP (30), ALL_SUITE (300), ALL_BENCH (60), ALL_MUTATE (300), ALL_ISOLATE (60); 0 skips a step.
+# Caps: ALL_STARTUP (15), ALL_SUITE (120), ALL_BENCH (60), ALL_MUTATE (330), ALL_ISOLATE (45); 0 skips a step.
+# Together they fit a 10-minute device call (the full suite took 31 s on the H100).
 # ALL_MUTATE_JOBS (12): the mutation run's worker processes.
 # ALL_TIER (full) and ALL_MUTATE_TIER (full) pick the tiers, ALL_FILTER (*) narrows the suite.
 here=$(cd "$(dirname "$0")" && pwd)
@@ -24,15 +25,15 @@ step() {  # step NAME CAP COMMAND...
   grep -E "^(Fail|Crash|Timeout) +[a-z]" "$out/$name.log" | head -40
   tail -n "${ALL_TAIL:-15}" "$out/$name.log"
 }
-step startup "${ALL_STARTUP:-30}" "$here/run" --filter 'core.smoke.*' --validation=on
-step suite "${ALL_SUITE:-300}" "$here/run" --tier "${ALL_TIER:-full}" --filter "${ALL_FILTER:-*}" --validation=on \
+step startup "${ALL_STARTUP:-15}" "$here/run" --filter 'core.smoke.*' --validation=on
+step suite "${ALL_SUITE:-120}" "$here/run" --tier "${ALL_TIER:-full}" --filter "${ALL_FILTER:-*}" --validation=on \
   --measure --json "$out/suite.json"
 step bench "${ALL_BENCH:-60}" "$here/bench" --json "$out/bench.json"
 # The NV mutants, in ser-mutate's random order, by ALL_MUTATE_JOBS workers: none starts in the last 60 s of
 # the cap, so the run ends by itself with a uniform sample of what fitted.
-mutate_cap=${ALL_MUTATE:-300}
+mutate_cap=${ALL_MUTATE:-330}
 step mutate "$mutate_cap" "$here/mutate" --tier "${ALL_MUTATE_TIER:-full}" --filter 'ser.nv.*' \
   --modules '*DIALECT=NV*' --timeout 40 --jobs "${ALL_MUTATE_JOBS:-12}" --seconds $(( mutate_cap > 120 ? mutate_cap - 60 : 60 )) \
   --equivalent "$here/nv_equivalents.txt" --json "$out/mutate.json"
-step isolate "${ALL_ISOLATE:-60}" "$here/run" --tier smoke --jobs 4 --validation=on --results "$out/isolate.jsonl" \
+step isolate "${ALL_ISOLATE:-45}" "$here/run" --tier smoke --jobs 4 --validation=on --results "$out/isolate.jsonl" \
   --json "$out/isolate.json"
