@@ -183,48 +183,38 @@ std::vector<Mutant> candidates(const Discovery& d, const ser::CaseFilter& module
   return out;
 }
 
-// --rescore FILE: the scores of a run's --json again, with the current --equivalent rules (what counts as
-// equivalent is analysis; which mutants the run killed is measurement, kept as it was).
-int rescore(const std::string& path, const Equivalents& equivalent, const std::string& json) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  nlohmann::json run;
-  try {
-    run = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(path + ": not a ser-mutate --json file: " + e.what());
-  }
-  const ser::Tier tier = ser::parseTier(run.value("tier", "full")).value_or(ser::Tier::Full);
-  std::vector<Mutant> mutants;
-  for (const auto& m : run.at("mutants")) {
-    const std::string op = m.at("family").get<std::string>() + ":" + m.at("operator").get<std::string>();
-    const auto it = std::find_if(allOperators().begin(), allOperators().end(), [&](const Operator& o) { return o.id() == op; });
-    if (it == allOperators().end()) throw std::runtime_error(path + ": unknown operator " + op);
-    Mutant x{m.at("module"), &*it, m.at("site").get<size_t>(), m.at("outcome")};
-    x.killer = m.value("killed_by", "");
-    x.message = m.value("message", "");
-    x.function = m.value("function", "");
-    x.what = m.value("what", "");
-    if (!x.killer.empty()) x.killerTier = x.killer.front() == '(' ? ser::Tier::Smoke : ser::tierOf(x.killer);
-    mutants.push_back(std::move(x));
-  }
+// --rescore FILE...: the scores of runs' --json again, with the current --equivalent rules (what counts as
+// equivalent is analysis; which mutants a run killed is measurement, kept as it was). Several files are the
+// parts of one run continued with --from (same seed and candidates): together they are complete when their
+// candidate ranges cover every candidate.
+int rescore(const std::vector<std::string>& paths, const Equivalents& equivalent, const std::string& json) {
+  const RecordedRuns runs = loadRuns(paths);
+  const std::vector<Mutant>& mutants = runs.mutants;
+  const nlohmann::json& first = runs.first;
+  const bool complete = runs.complete;
+  const size_t covered = runs.examined;
+  const ser::Tier tier = ser::parseTier(first.value("tier", "full")).value_or(ser::Tier::Full);
   const Scores scores = score(mutants, equivalent, tier);
-  std::cout << "ser-mutate: " << path << " (" << run.value("device", "?") << ", " << mutants.size()
-            << " mutants) rescored with " << (equivalent.path().empty() ? "no rules" : equivalent.path()) << "\n";
+  std::cout << "ser-mutate: " << paths.size() << " run file(s) (" << first.value("device", "?") << ", "
+            << mutants.size() << " mutants) rescored with "
+            << (equivalent.path().empty() ? "no rules" : equivalent.path()) << "\n";
   printScores(std::cout, scores, equivalent);
   const size_t scored = scores.total.killed + scores.total.survived;
   const Interval ci = wilson95(scores.total.killed, scored);
-  char line[160];
+  char line[200];
   std::snprintf(line, sizeof line, "overall score %.1f%%, 95%% interval %.1f%% to %.1f%%%s\n", scores.total.percent(),
-                ci.low, ci.high, run.value("sampled", false) ? " (a random sample of the run's candidates)" : "");
+                ci.low, ci.high,
+                complete ? " (every candidate: the score itself)"
+                         : " (a random sample of the run's candidates)");
   std::cout << line;
   if (!json.empty()) {
     nlohmann::json j = scoresJson(mutants, scores, equivalent);
-    for (const char* key : {"device", "tier", "filter", "modules", "operators", "cases", "modules_used", "candidates",
-                            "examined", "invalid_mutants", "seed", "jobs", "sampled", "seconds"})
-      if (run.contains(key)) j[key] = run[key];
+    for (const char* key : {"device", "tier", "filter", "modules", "operators", "cases", "modules_used", "candidates", "seed"})
+      if (first.contains(key)) j[key] = first[key];
+    j["examined"] = covered;
+    j["sampled"] = !complete;
     j["score_interval95"] = {ci.low, ci.high};
-    j["rescored_from"] = path;
+    j["rescored_from"] = paths;
     std::ofstream out(json);
     out << j.dump(2) << "\n";
     if (!out) throw std::runtime_error("cannot write " + json);
@@ -263,10 +253,14 @@ int main(int argc, char** argv) {
   app.add_option("--max-mutants", maxMutants, "score a random sample of N mutants (default: all)");
   app.add_option("--seconds", seconds, "start no mutant after S seconds: a random sample of what fits (default: no limit)");
   app.add_flag("--list", list, "list the valid mutants and exit");
-  std::string rescoreFile;
-  app.add_option("--rescore", rescoreFile,
-                 "score the mutants of an earlier --json FILE again with the current --equivalent rules (no device)")
-      ->type_name("FILE");
+  std::vector<std::string> rescoreFiles;
+  app.add_option("--rescore", rescoreFiles,
+                 "score the mutants of earlier --json FILEs (one run, or its parts made with --from) again with the "
+                 "current --equivalent rules (no device)")
+      ->type_name("FILE...");
+  size_t from = 0;
+  app.add_option("--from", from,
+                 "start at candidate N of the seeded order: continues a run that examined N (its --json 'examined')");
   CLI11_PARSE(app, argc, argv);
   if (filter.empty()) filter = kTiers.at(tier).filter;
   if (modules.empty()) modules = kTiers.at(tier).modules;
@@ -291,7 +285,7 @@ int main(int argc, char** argv) {
 
   try {
     const Equivalents equivalent = equivalentFile.empty() ? Equivalents() : Equivalents(equivalentFile);
-    if (!rescoreFile.empty()) return rescore(rescoreFile, equivalent, json);
+    if (!rescoreFiles.empty()) return rescore(rescoreFiles, equivalent, json);
     // The device, from one worker: no device is exit 3 before anything else runs.
     std::string deviceName, noDevice;
     runPool(
@@ -333,7 +327,7 @@ int main(int argc, char** argv) {
 
     // 2. Mutants, validated as they are handed out (a full list of 10^4 mutated modules would not fit).
     std::vector<Mutant> pool = candidates(d, moduleFilter, opPatterns, seed);
-    size_t examined = 0, invalid = 0;
+    size_t examined = std::min(from, pool.size()), invalid = 0;  // candidates looked at, from the start of the order
     std::vector<Mutant> mutants;  // the valid ones handed out, in order
     // The next valid mutant and its SPIR-V, or nothing.
     const auto nextValid = [&]() -> std::optional<std::vector<uint32_t>> {
@@ -476,7 +470,8 @@ int main(int argc, char** argv) {
           },
           [&](const JobEnd& e) { record(e, true); }, gStopSignal);
     }
-    const bool sampled = stoppedEarly || (gStopSignal && examined < pool.size());
+    // A part (--from) or a stopped run is a sample; parts together may be complete (--rescore).
+    const bool sampled = from > 0 || stoppedEarly || (gStopSignal && examined < pool.size());
 
     // Scores.
     const Scores scores = score(mutants, equivalent, caseTier);
@@ -508,6 +503,7 @@ int main(int argc, char** argv) {
       j["cases"] = d.cases.size();
       j["modules_used"] = d.modules.size();
       j["candidates"] = pool.size();
+      j["from"] = std::min(from, pool.size());
       j["examined"] = examined;
       j["invalid_mutants"] = invalid;
       j["seed"] = seed;

@@ -1,8 +1,10 @@
 #include "framework/mutation/score.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <set>
 #include <stdexcept>
 
 #include "framework/core/filter.h"
@@ -58,6 +60,48 @@ Interval wilson95(size_t killed, size_t n) {
   const double center = (p + z2n / 2) / (1 + z2n);
   const double half = z * std::sqrt(p * (1 - p) / n + z2n / (4 * n)) / (1 + z2n);
   return {100.0 * std::max(0.0, center - half), 100.0 * std::min(1.0, center + half)};
+}
+
+RecordedRuns loadRuns(const std::vector<std::string>& paths) {
+  RecordedRuns out;
+  std::set<std::string> ids;
+  std::vector<std::pair<size_t, size_t>> ranges;  // [from, examined) of each part
+  for (const std::string& path : paths) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error("cannot read " + path);
+    nlohmann::json run;
+    try {
+      run = nlohmann::json::parse(in);
+      if (out.first.is_null()) out.first = run;
+      for (const char* key : {"seed", "candidates", "tier", "filter", "modules", "operators"})
+        if (run.value(key, nlohmann::json()) != out.first.value(key, nlohmann::json()))
+          throw std::runtime_error(std::string("its ") + key + " differs from " + paths.front() + "'s: not parts of one run");
+      ranges.emplace_back(run.value("from", size_t{0}), run.value("examined", size_t{0}));
+      for (const auto& m : run.at("mutants")) {
+        const std::string op = m.at("family").get<std::string>() + ":" + m.at("operator").get<std::string>();
+        const auto it = std::find_if(allOperators().begin(), allOperators().end(), [&](const Operator& o) { return o.id() == op; });
+        if (it == allOperators().end()) throw std::runtime_error("unknown operator " + op);
+        Mutant x{m.at("module"), &*it, m.at("site").get<size_t>(), m.at("outcome")};
+        x.killer = m.value("killed_by", "");
+        x.message = m.value("message", "");
+        x.function = m.value("function", "");
+        x.what = m.value("what", "");
+        if (!x.killer.empty()) x.killerTier = x.killer.front() == '(' ? Tier::Smoke : tierOf(x.killer);
+        if (!ids.insert(x.id()).second) throw std::runtime_error("mutant " + x.id() + " is in another part too");
+        out.mutants.push_back(std::move(x));
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw std::runtime_error(path + ": not a ser-mutate --json file: " + e.what());
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(path + ": " + e.what());
+    }
+  }
+  std::sort(ranges.begin(), ranges.end());
+  for (const auto& [from, to] : ranges)
+    if (from <= out.examined) out.examined = std::max(out.examined, to);
+  const size_t candidates = out.first.value("candidates", size_t{0});
+  out.complete = candidates > 0 && out.examined >= candidates;
+  return out;
 }
 
 Scores score(const std::vector<Mutant>& mutants, const Equivalents& equivalent, Tier caseTier) {

@@ -73,6 +73,17 @@ struct Scores {
 
 Scores score(const std::vector<Mutant>& mutants, const Equivalents& equivalent, Tier caseTier);
 
+// Recorded runs (--json files) read back, for --rescore: one run, or the parts of one run continued with
+// --from (same seed, candidates, tier, filters). Throws on an unreadable or malformed file, parts of
+// different runs, or a mutant in two parts.
+struct RecordedRuns {
+  std::vector<Mutant> mutants;
+  nlohmann::json first;   // the first file, for its run-level fields
+  size_t examined = 0;    // candidates covered from 0 without a gap
+  bool complete = false;  // every candidate covered: the score is not a sample
+};
+RecordedRuns loadRuns(const std::vector<std::string>& paths);
+
 // The tables ser-mutate prints.
 void printScores(std::ostream& out, const Scores& s, const Equivalents& equivalent);
 

@@ -90,5 +90,43 @@ TEST(Score, WilsonIntervalMatchesHandComputedValues) {
   EXPECT_EQ(wilson95(0, 0).low, 0.0);
 }
 
+// --rescore reads runs back: a run continued with --from is complete when its parts cover every candidate.
+std::string writeRun(const std::string& name, size_t from, size_t examined, std::vector<size_t> sites,
+                     uint64_t seed = 1) {
+  nlohmann::json j = {{"seed", seed}, {"candidates", 10}, {"tier", "full"}, {"filter", "*"}, {"modules", "*"},
+                      {"operators", "*"}, {"from", from}, {"examined", examined}, {"device", "test"}};
+  j["mutants"] = nlohmann::json::array();
+  for (size_t site : sites)
+    j["mutants"].push_back({{"module", "m.rgen"}, {"family", "getter.index"}, {"operator", "GetInstanceIdNV->GetPrimitiveIndexNV"},
+                            {"site", site}, {"outcome", site % 2 ? "survived" : "killed"}, {"killed_by", site % 2 ? "" : "ser.nv.x"}});
+  const std::string path = testing::TempDir() + "/" + name;
+  std::ofstream(path) << j.dump();
+  return path;
+}
+
+TEST(RecordedRuns, PartsOfOneRunAreCompleteWhenTheyCoverEveryCandidate) {
+  const std::string a = writeRun("a.json", 0, 4, {0, 1}), b = writeRun("b.json", 4, 10, {4, 5, 6});
+  const RecordedRuns one = loadRuns({a});
+  EXPECT_FALSE(one.complete);
+  EXPECT_EQ(one.examined, 4u);
+  const RecordedRuns both = loadRuns({b, a});
+  EXPECT_TRUE(both.complete);
+  EXPECT_EQ(both.mutants.size(), 5u);
+  const Scores s = score(both.mutants, Equivalents(), Tier::Full);
+  EXPECT_EQ(s.total.killed, 3u);
+  EXPECT_EQ(s.total.survived, 2u);
+  // A gap leaves it a sample.
+  EXPECT_FALSE(loadRuns({writeRun("c.json", 5, 10, {7}), a}).complete);
+}
+
+TEST(RecordedRuns, PartsOfDifferentRunsOrTheSameMutantTwiceAreErrors) {
+  const std::string a = writeRun("d.json", 0, 4, {0, 1});
+  EXPECT_THROW(loadRuns({a, writeRun("e.json", 4, 10, {4}, 2)}), std::runtime_error);  // another seed
+  EXPECT_THROW(loadRuns({a, writeRun("f.json", 4, 10, {1})}), std::runtime_error);     // site 1 again
+  std::ofstream(testing::TempDir() + "/g.json") << "{ not json";
+  EXPECT_THROW(loadRuns({testing::TempDir() + "/g.json"}), std::runtime_error);
+  EXPECT_THROW(loadRuns({testing::TempDir() + "/missing.json"}), std::runtime_error);
+}
+
 }  // namespace
 }  // namespace ser::mutation
