@@ -1,5 +1,5 @@
 # ser-mutate: mutation testing of the suite (main.cpp). The mutator is a library so its unit tests link it.
-add_library(ser_mutation STATIC mutator.cpp pool.cpp score.cpp)
+add_library(ser_mutation STATIC mutator.cpp pool.cpp score.cpp discovery.cpp)
 target_include_directories(ser_mutation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ser_mutation PUBLIC ser_framework)  # glslang (spirv.hpp11), SPIRV-Tools (spvBinaryParse)
 

@@ -40,6 +40,7 @@
 #include "framework/core/filter.h"
 #include "framework/core/session.h"
 #include "framework/core/tier.h"
+#include "framework/mutation/discovery.h"
 #include "framework/mutation/mutator.h"
 #include "framework/mutation/pool.h"
 #include "framework/mutation/score.h"
@@ -68,100 +69,6 @@ const std::map<std::string, TierPreset> kTiers = {
 volatile std::sig_atomic_t gStopSignal = 0;
 
 std::string firstLine(const std::string& s) { return s.substr(0, s.find('\n')); }
-
-ser::ValidationMode validationMode(const std::string& v) {
-  return v == "on" ? ser::ValidationMode::Required : v == "off" ? ser::ValidationMode::Off : ser::ValidationMode::Auto;
-}
-
-// Each worker's Vulkan instance and the device it selected.
-struct WorkerVulkan {
-  ser::Instance instance;
-  const ser::DeviceInfo& info;
-  WorkerVulkan(const std::string& validation, const std::string& device)
-      : instance(validationMode(validation)), info(instance.select(device)) {}
-};
-
-// What discovery found: the cases that pass unmutated, the modules each uses, every module's SPIR-V.
-struct Discovery {
-  std::vector<const ser::Case*> cases;                   // passing, in run order
-  std::map<std::string, std::vector<size_t>> moduleCases;  // module -> indices into `cases`
-  std::map<std::string, std::vector<uint32_t>> modules;
-  std::vector<std::string> leftOut;  // "NAME (STATUS unmutated)"
-};
-
-// A job is "BEGIN END" (a slice of `selected`); a worker answers per case "case INDEX\tSTATUS\tMODULE..."
-// and "module {json}" for each module it has not sent yet.
-Discovery discover(const std::vector<const ser::Case*>& selected, unsigned jobs, unsigned timeout,
-                   const std::string& validation, const std::string& device) {
-  const size_t slices = jobs <= 1 ? 1 : std::min<size_t>(selected.size(), jobs * 4);
-  size_t handed = 0;
-  std::map<size_t, std::pair<std::string, std::vector<std::string>>> results;  // index -> status, modules
-  std::map<std::string, std::vector<uint32_t>> modules;
-  runPool(
-      {jobs, timeout},
-      [&]() -> JobRunner {
-        auto vk = std::make_shared<WorkerVulkan>(validation, device);
-        auto sent = std::make_shared<std::set<std::string>>();
-        return [vk, sent, &selected](const std::string& job, std::ostream& out) {
-          std::istringstream in(job);
-          size_t begin = 0, end = 0;
-          in >> begin >> end;
-          ser::Session session(vk->info);
-          ser::setSpirvHook([&](std::string_view name, std::vector<uint32_t>& spirv) {
-            session.noteModule(std::string(name));
-            if (sent->insert(std::string(name)).second)
-              out << "module " << nlohmann::json{{"name", name}, {"spirv", spirv}}.dump() << "\n";
-          });
-          for (size_t i = begin; i < end; ++i) {
-            out << "running " << i << std::endl;
-            const ser::Result r = ser::runCase(session, *selected[i]);
-            out << "case " << i << "\t" << ser::statusName(r.status);
-            for (const std::string& m : session.takeUsedModules()) out << "\t" << m;
-            out << std::endl;
-          }
-          ser::setSpirvHook(nullptr);
-        };
-      },
-      [&]() -> std::optional<std::string> {
-        if (handed == slices) return std::nullopt;
-        const size_t b = selected.size() * handed / slices, e = selected.size() * (handed + 1) / slices;
-        ++handed;
-        return std::to_string(b) + " " + std::to_string(e);
-      },
-      [&](const JobEnd& end) {
-        std::istringstream lines(end.output);
-        std::string running;
-        for (std::string line; std::getline(lines, line);) {
-          if (line.rfind("running ", 0) == 0) running = selected[std::stoul(line.substr(8))]->name;
-          if (line.rfind("module ", 0) == 0) {
-            const auto j = nlohmann::json::parse(line.substr(7));
-            modules.emplace(j["name"].get<std::string>(), j["spirv"].get<std::vector<uint32_t>>());
-          }
-          if (line.rfind("case ", 0) != 0) continue;
-          std::vector<std::string> fields;
-          std::istringstream f(line.substr(5));
-          for (std::string field; std::getline(f, field, '\t');) fields.push_back(field);
-          results[std::stoul(fields[0])] = {fields[1], {fields.begin() + 2, fields.end()}};
-        }
-        if (end.death)
-          throw std::runtime_error("the unmutated run died in " + running + " (wait status " +
-                                   std::to_string(*end.death) + "): no mutant can be scored against it");
-      },
-      gStopSignal);
-  if (gStopSignal) throw std::runtime_error("stopped by signal " + std::to_string(gStopSignal) + " during discovery");
-  Discovery d;
-  for (const auto& [index, result] : results) {
-    const auto& [status, used] = result;
-    if (status == "Pass" || status == "QualityWarning") {
-      for (const std::string& m : used) d.moduleCases[m].push_back(d.cases.size());
-      d.cases.push_back(selected[index]);
-    } else if (status != "NotSupported") {
-      d.leftOut.push_back(selected[index]->name + " (" + status + " unmutated)");
-    }
-  }
-  for (const auto& [name, _] : d.moduleCases) d.modules[name] = modules.at(name);
-  return d;
-}
 
 // Every (module, operator, site), in a random order fixed by `seed` (Fisher-Yates on mt19937_64, whose
 // output the standard fixes; std::shuffle's algorithm it does not).
@@ -314,7 +221,7 @@ int main(int argc, char** argv) {
     std::vector<const ser::Case*> selected;
     for (const ser::Case& c : ser::allCases())
       if (caseFilter.matches(c.name) && ser::inTier(c.name, caseTier)) selected.push_back(&c);
-    const Discovery d = discover(selected, jobs, timeout, validation, device);
+    const Discovery d = discover(selected, jobs, timeout, validation, device, gStopSignal);
     std::cout << "ser-mutate on " << deviceName << ", tier " << tier << ", cases '" << filter << "', modules '"
               << modules << "', " << jobs << " worker(s)\n";
     for (const std::string& c : d.leftOut) std::cout << "  left out: " << c << "\n";

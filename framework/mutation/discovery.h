@@ -1,0 +1,39 @@
+// ser-mutate's workers' Vulkan, and discovery: the selected cases run once unmutated, in the worker pool,
+// recording which cases pass, which modules each uses (Session::takeUsedModules) and every module's SPIR-V.
+#pragma once
+
+#include <csignal>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "framework/core/case.h"
+#include "framework/vk/instance.h"
+
+namespace ser::mutation {
+
+// --validation on|off|auto.
+ValidationMode validationMode(const std::string& v);
+
+// Each worker's Vulkan instance and the device it selected.
+struct WorkerVulkan {
+  Instance instance;
+  const DeviceInfo& info;
+  WorkerVulkan(const std::string& validation, const std::string& device)
+      : instance(validationMode(validation)), info(instance.select(device)) {}
+};
+
+// What discovery found: the cases that pass unmutated, the modules each uses, every module's SPIR-V.
+struct Discovery {
+  std::vector<const Case*> cases;                          // passing, in run order
+  std::map<std::string, std::vector<size_t>> moduleCases;  // module -> indices into `cases`
+  std::map<std::string, std::vector<uint32_t>> modules;
+  std::vector<std::string> leftOut;  // "NAME (STATUS unmutated)"
+};
+
+// Runs `selected` in `jobs` workers (slices of the list). Throws when a case ends its worker (the unmutated
+// run must not crash) or when `stop` is set before the end.
+Discovery discover(const std::vector<const Case*>& selected, unsigned jobs, unsigned timeout,
+                   const std::string& validation, const std::string& device, const volatile std::sig_atomic_t& stop);
+
+}  // namespace ser::mutation
