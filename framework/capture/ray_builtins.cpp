@@ -1,32 +1,19 @@
 #include "framework/capture/ray_builtins.h"
 
-#include <cstring>
 #include <string>
 
 namespace ser {
 
-namespace {
-
-bool bitEqual(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-void exact(Expectations& expect, size_t i, const std::string& name, float want, float got) {
-  expect.check();
-  if (!bitEqual(got, want))
-    expect.mismatch(i, name, "expected " + std::to_string(want) + ", got " + std::to_string(got) + " (bit-exact)");
-}
-
-}  // namespace
-
 void checkRayBuiltins(Expectations& expect, size_t i, const Ray& ray, const CaptureRecord& r,
                       std::optional<uint32_t> flags, float missTMax) {
   if (flags) expect.equalHex(i, "gl_IncomingRayFlagsEXT", *flags, r.rayFlags);
-  exact(expect, i, "gl_RayTminEXT", ray.tMin, r.tMin);
+  expect.bitExact(i, "gl_RayTminEXT", ray.tMin, r.tMin);
   const float* want[2] = {&ray.origin.x, &ray.direction.x};
   const float* got[2] = {r.worldOrigin, r.worldDirection};
   const char* names[2] = {"gl_WorldRayOriginEXT", "gl_WorldRayDirectionEXT"};
   for (int v = 0; v < 2; ++v)
-    for (int k = 0; k < 3; ++k) exact(expect, i, std::string(names[v]) + "[" + std::to_string(k) + "]", want[v][k], got[v][k]);
-  exact(expect, i, "gl_RayTmaxEXT", r.shader == kCaptureHit ? r.t : missTMax, r.tMax);
+    for (int k = 0; k < 3; ++k) expect.bitExact(i, std::string(names[v]) + "[" + std::to_string(k) + "]", want[v][k], got[v][k]);
+  expect.bitExact(i, "gl_RayTmaxEXT", r.shader == kCaptureHit ? r.t : missTMax, r.tMax);
 }
 
 }  // namespace ser

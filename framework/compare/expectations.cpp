@@ -1,5 +1,6 @@
 #include "framework/compare/expectations.h"
 
+#include <bit>
 #include <cmath>
 #include <cstdio>
 
@@ -35,6 +36,12 @@ void Expectations::equal(size_t index, std::string_view field, uint64_t expected
 void Expectations::equalHex(size_t index, std::string_view field, uint32_t expected, uint32_t got) {
   ++checks_;
   if (expected != got) record(index, field, "expected " + hex(expected) + ", got " + hex(got));
+}
+
+void Expectations::bitExact(size_t index, std::string_view field, float expected, float got) {
+  ++checks_;
+  if (std::bit_cast<uint32_t>(expected) != std::bit_cast<uint32_t>(got))
+    record(index, field, "expected " + num(expected) + ", got " + num(got) + " (bit-exact)");
 }
 
 void Expectations::near(size_t index, std::string_view field, double expected, double got, double tolerance) {

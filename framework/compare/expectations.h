@@ -18,6 +18,9 @@ class Expectations {
 
   void equal(size_t index, std::string_view field, uint64_t expected, uint64_t got);
   void equalHex(size_t index, std::string_view field, uint32_t expected, uint32_t got);
+  // The same bits (a value the implementation only passes through): +0 and -0 differ, a NaN matches only
+  // the same NaN.
+  void bitExact(size_t index, std::string_view field, float expected, float got);
   // |got - expected| <= tolerance (absolute).
   void near(size_t index, std::string_view field, double expected, double got, double tolerance);
   // Records a mismatch described by the caller (e.g. "matches none of 3 acceptable outcomes: ...").

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "framework/capture/ray_builtins.h"
 #include "framework/reference/outcome.h"
@@ -11,22 +10,9 @@ namespace ser {
 
 namespace {
 
-bool bitEqual(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-std::string str(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.9g", v);
-  return b;
-}
-
 // Values the implementation only passes through (ray arguments) must come back bit-exact.
-void exact(Expectations& e, size_t i, const std::string& field, float want, float got) {
-  e.check();
-  if (!bitEqual(want, got)) e.mismatch(i, field, "expected " + str(want) + ", got " + str(got) + " (bit-exact)");
-}
-
 void exact3(Expectations& e, size_t i, const char* field, const glm::vec3& want, const float* got) {
-  for (int k = 0; k < 3; ++k) exact(e, i, std::string(field) + "[" + std::to_string(k) + "]", want[k], got[k]);
+  for (int k = 0; k < 3; ++k) e.bitExact(i, std::string(field) + "[" + std::to_string(k) + "]", want[k], got[k]);
 }
 
 double maxNorm(const glm::dvec3& v) { return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}); }
@@ -106,11 +92,11 @@ std::vector<Getter> makeGetters() {
       {"is_hit", kAllKinds, false, [](const CheckInput& in, Expectations& e, ErrorStats&) { stateBit(in, e, kStateHit, ObjectKind::Hit, "hitObjectIsHit"); }},
       {"is_miss", kAllKinds, false, [](const CheckInput& in, Expectations& e, ErrorStats&) { stateBit(in, e, kStateMiss, ObjectKind::Miss, "hitObjectIsMiss"); }},
       {"is_empty", kAllKinds, false, [](const CheckInput& in, Expectations& e, ErrorStats&) { stateBit(in, e, kStateEmpty, ObjectKind::Empty, "hitObjectIsEmpty"); }},
-      {"ray_t_min", kHitKind | kMissKind, false, [](const CheckInput& in, Expectations& e, ErrorStats&) { exact(e, in.index, "tMin", in.ray.tMin, in.got.tMin); }},
+      {"ray_t_min", kHitKind | kMissKind, false, [](const CheckInput& in, Expectations& e, ErrorStats&) { e.bitExact(in.index, "tMin", in.ray.tMin, in.got.tMin); }},
       {"ray_t_max", kHitKind | kMissKind, false, [](const CheckInput& in, Expectations& e, ErrorStats& s) {
          const auto& x = in.expect;
          if (x.kind == ObjectKind::Miss || x.exactTMax) {
-           exact(e, in.index, "tMax", x.tMax, in.got.tMax);
+           e.bitExact(in.index, "tMax", x.tMax, in.got.tMax);
          } else {  // a traced hit: tMax is the hit's t
            e.near(in.index, "tMax", x.expected.t, in.got.tMax, x.tol.t);
            s.add("t", x.expected.t, in.got.tMax, x.tol.t, std::fabs(x.expected.t));

@@ -48,5 +48,18 @@ TEST(Expectations, HexForBitPatterns) {
   EXPECT_NE(e.result().message.find("expected 0xfe, got 0xff"), std::string::npos);
 }
 
+TEST(Expectations, BitExactComparesBitsAndPrintsEveryDigit) {
+  Expectations e;
+  e.bitExact(0, "tMin", 0.0f, -0.0f);  // equal as numbers, not as bits
+  e.bitExact(1, "t", 1.0f, std::nextafter(1.0f, 2.0f));
+  e.bitExact(2, "t", std::nanf(""), std::nanf(""));
+  e.bitExact(3, "t", 0.5f, 0.5f);
+  const Result r = e.result();
+  EXPECT_EQ(e.checks(), 4u);
+  EXPECT_EQ(e.mismatches(), 2u);  // one NaN is bit-equal to the same NaN
+  EXPECT_NE(r.message.find("ray 0, tMin: expected 0, got -0 (bit-exact)"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("ray 1, t: expected 1, got 1.00000012 (bit-exact)"), std::string::npos) << r.message;
+}
+
 }  // namespace
 }  // namespace ser
