@@ -341,8 +341,7 @@ int main(int argc, char** argv) {
         if (it != order.end()) std::rotate(order.begin(), it, it + 1);
         byTier();
       }
-      // "(before any case)": the mutant ended the worker before its first case, which every tier would see.
-      if (!m.killer.empty()) m.killerTier = m.killer.front() == '(' ? ser::Tier::Smoke : ser::tierOf(m.killer);
+      if (!m.killer.empty()) m.killerTier = killerTierOf(m.killer);
       m.outcome = !m.killer.empty() ? "killed" : applied ? "survived" : "not_exercised";
       std::cout << "[" << (rerun ? "rerun" : std::to_string(++finished)) << "] " << m.outcome << "  " << m.id()
                 << (m.killer.empty() ? "" : "  by " + m.killer + " (" + m.message.substr(0, 60) + ")") << "\n";
@@ -363,8 +362,7 @@ int main(int argc, char** argv) {
     // With several workers, a Timeout may be a neighbour's doing: each is run again alone.
     std::vector<size_t> recheck;
     for (size_t i = 0; i < mutants.size(); ++i)
-      if (jobs > 1 && mutants[i].outcome == "killed" &&
-          (mutants[i].message == "Timeout" || mutants[i].message.rfind("Timeout", 0) == 0))
+      if (jobs > 1 && mutants[i].outcome == "killed" && mutants[i].message.rfind("Timeout", 0) == 0)
         recheck.push_back(i);
     if (!recheck.empty() && !gStopSignal) {
       std::cout << recheck.size() << " Timeout kill(s) with " << jobs << " workers: each runs again alone\n";

@@ -54,6 +54,8 @@ const std::string* Equivalents::why(const Mutant& m) const {
   return nullptr;
 }
 
+Tier killerTierOf(const std::string& killer) { return killer.front() == '(' ? Tier::Smoke : tierOf(killer); }
+
 Interval wilson95(size_t killed, size_t n) {
   if (n == 0) return {0.0, 100.0};
   const double z = 1.959963984540054, p = static_cast<double>(killed) / n, z2n = z * z / n;
@@ -86,7 +88,7 @@ RecordedRuns loadRuns(const std::vector<std::string>& paths) {
         x.message = m.value("message", "");
         x.function = m.value("function", "");
         x.what = m.value("what", "");
-        if (!x.killer.empty()) x.killerTier = x.killer.front() == '(' ? Tier::Smoke : tierOf(x.killer);
+        if (!x.killer.empty()) x.killerTier = killerTierOf(x.killer);
         if (!ids.insert(x.id()).second) throw std::runtime_error("mutant " + x.id() + " is in another part too");
         out.mutants.push_back(std::move(x));
       }

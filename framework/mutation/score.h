@@ -50,6 +50,10 @@ class Equivalents {
   std::vector<std::pair<std::string, std::string>> rules_;
 };
 
+// The tier of a mutant's killer: its case's, or smoke for "(before any case)" (the mutant ended its worker
+// before the first case, which every tier would see).
+Tier killerTierOf(const std::string& killer);
+
 struct Score {
   size_t killed = 0, survived = 0, equivalent = 0, unexercised = 0;
   double percent() const { return killed + survived ? 100.0 * killed / (killed + survived) : 100.0; }
