@@ -123,27 +123,26 @@ std::vector<Case> hitObjectFamily() {
           unsigned kinds = 0;  // object kinds some ray of the scene certainly produces here
           for (size_t i = 0; i < d->scene->rays.size(); ++i)
             kinds |= kindBit(certainKind(key, d->scene->rays[i], (*d->rays)[i].outcome, d->inputs.at(construct)[i]));
-          for (const Getter& g : hitObjectGetters()) {
-            if ((g.extOnly && dialect != Dialect::Ext) || !(g.kinds & kinds)) continue;
-            if (construct == Construct::TraceSetSbtIndex && !setSbtIndexChecks(g)) continue;
+          std::vector<const Getter*> applicable;  // of the dialect, and defined on a kind the scene certainly makes
+          for (const Getter& g : hitObjectGetters())
+            if (!(g.extOnly && dialect != Dialect::Ext) && (g.kinds & kinds)) applicable.push_back(&g);
+          const SceneData* data = d.get();
+          for (const Getter* g : applicable) {
+            if (construct == Construct::TraceSetSbtIndex && !setSbtIndexChecks(*g)) continue;
             const std::string name = std::string("ser.") + dialectName(dialect) + "." + constructName(construct) +
-                                     "." + g.name + "." + stageName(stage) + "." + d->scene->name;
-            const SceneData* data = d.get();
+                                     "." + g->name + "." + stageName(stage) + "." + d->scene->name;
             cases.push_back({name, probeFeatures(dialect, construct), fromQuerySupport(construct),
-                             [key, data, &g](Session& s) { return runGetters(s, key, *data, {&g}); }});
+                             [key, data, g](Session& s) { return runGetters(s, key, *data, {g}); }});
             // Execute with a payload of another type and location than the trace's (ray generation, where
             // no primary trace fixes the payload type): the executed shader must see and fill that one, and
-            // the object must be what it is with the usual payload (every getter of its kind is checked).
-            if (std::string(g.name) == "execute" && stage == Stage::Raygen && !isFromQuery(construct)) {
+            // the object must be what it is with the usual payload (every applicable getter is checked).
+            if (std::string(g->name) == "execute" && stage == Stage::Raygen && !isFromQuery(construct)) {
               ProbeKey other = key;
               other.otherPayload = true;
-              std::vector<const Getter*> all;
-              for (const Getter& each : hitObjectGetters())
-                if (!(each.extOnly && dialect != Dialect::Ext) && (each.kinds & kinds)) all.push_back(&each);
               cases.push_back({std::string("ser.") + dialectName(dialect) + "." + constructName(construct) +
                                    ".execute_other_payload_type." + stageName(stage) + "." + d->scene->name,
                                probeFeatures(dialect, construct), nullptr,
-                               [other, data, all](Session& s) { return runGetters(s, other, *data, all); }});
+                               [other, data, applicable](Session& s) { return runGetters(s, other, *data, applicable); }});
             }
           }
         }
