@@ -47,7 +47,7 @@ TEST(Tier, ReorderHintBitsAndHitObjectForms) {
   EXPECT_EQ(tierOf("ser.nv.reorder.hit_object.two_hit_objects.any_hit_accept"), Tier::Default);
   EXPECT_EQ(tierOf("ser.nv.reorder.hit_object.two_hit_objects.extreme_values"), Tier::Default);
   EXPECT_EQ(tierOf("ser.nv.reorder.hit_object.thread_hint.bits_16.per_lane.multi_instance"), Tier::Smoke);
-  EXPECT_EQ(tierOf("ser.nv.reorder.hit_object.thread_hint.bits_9.instance_id"), Tier::Full);
+  EXPECT_EQ(tierOf("ser.nv.reorder.hit_object.thread_hint.bits_9.instance_id.mixed_triangles_aabbs"), Tier::Full);
   EXPECT_EQ(tierOf("ser.nv.reorder.hit_object.both_payloads.multi_instance"), Tier::Smoke);
   EXPECT_EQ(tierOf("ser.nv.reorder.large_launch.65536.per_lane"), Tier::Default);
   EXPECT_EQ(tierOf("ser.nv.reorder.live_state.int64.raygen"), Tier::Smoke);
