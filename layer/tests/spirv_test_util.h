@@ -1,0 +1,74 @@
+// Shared by the layer's SPIR-V tests: the suite's SER modules and spirv-val.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <spirv-tools/libspirv.hpp>
+
+#include "framework/shader/compiler.h"
+#include "framework/shader/templates.h"
+#include "framework/ser/probe.h"
+
+namespace serlayer::testutil {
+
+// The keys of framework/tests/ser_compile_test.cpp allKeys().
+inline std::vector<ser::ProbeKey> probeKeys() {
+  using namespace ser;
+  std::vector<ProbeKey> keys;
+  for (Dialect d : {Dialect::Ext, Dialect::Nv})
+    for (Construct c : {Construct::Trace, Construct::RecordMiss, Construct::RecordEmpty, Construct::RecordHit,
+                        Construct::RecordHitWithIndex, Construct::TraceSetSbtIndex, Construct::FromQuery,
+                        Construct::FromQueryHitKind})
+      for (Stage s : {Stage::Raygen, Stage::ClosestHit, Stage::Miss})
+        if (constructExists(d, c)) keys.push_back({d, c, s});
+  for (Dialect d : {Dialect::Ext, Dialect::Nv})
+    for (ProbeReorder r : kProbeReorders)
+      if (probeReorderExists(d, r)) keys.push_back({d, Construct::Trace, Stage::Raygen, r});
+  for (Dialect d : {Dialect::Ext, Dialect::Nv})
+    keys.push_back({d, Construct::Trace, Stage::Raygen, ProbeReorder::None, true});
+  return keys;
+}
+
+inline std::string keyName(const testing::TestParamInfo<ser::ProbeKey>& info) {
+  std::string n = info.param.name();
+  for (char& ch : n)
+    if (ch == '.') ch = '_';
+  return n;
+}
+
+using StageModule = std::pair<VkShaderStageFlagBits, std::vector<uint32_t>>;
+
+inline std::vector<StageModule> compileShaders(const std::vector<ser::ProbeShader>& shaders) {
+  std::vector<StageModule> out;
+  for (const ser::ProbeShader& s : shaders)
+    out.push_back({s.stage, ser::compileGlsl(ser::instantiateFile(s.file, s.subs), s.stage, s.file)});
+  return out;
+}
+
+inline std::vector<StageModule> compileProbe(const ser::ProbeKey& key) { return compileShaders(ser::probeShaders(key)); }
+
+// spirv-val as the suite runs it (framework/shader/compiler.cpp): Vulkan 1.2, scalar block layout.
+// Returns "" when valid, else the messages.
+inline std::string validate(const std::vector<uint32_t>& spirv, spv_target_env env = SPV_ENV_VULKAN_1_2) {
+  spvtools::SpirvTools tools(env);
+  std::string errors;
+  tools.SetMessageConsumer([&](spv_message_level_t, const char*, const spv_position_t& pos, const char* msg) {
+    errors += "word " + std::to_string(pos.index) + ": " + msg + "\n";
+  });
+  spvtools::ValidatorOptions options;
+  options.SetScalarBlockLayout(true);
+  if (tools.Validate(spirv.data(), spirv.size(), options)) return "";
+  return errors.empty() ? "invalid" : errors;
+}
+
+inline std::string disassemble(const std::vector<uint32_t>& spirv) {
+  spvtools::SpirvTools tools(SPV_ENV_VULKAN_1_2);
+  std::string text;
+  tools.Disassemble(spirv, &text, SPV_BINARY_TO_TEXT_OPTION_FRIENDLY_NAMES);
+  return text;
+}
+
+}  // namespace serlayer::testutil
