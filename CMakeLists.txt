@@ -23,6 +23,7 @@ include(GoogleTest)
 
 add_subdirectory(shaders)
 add_subdirectory(framework)
+add_subdirectory(layer)
 add_subdirectory(cases)
 add_subdirectory(runner)
 add_subdirectory(bench)

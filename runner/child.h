@@ -16,6 +16,7 @@ namespace ser {
 struct ChildOptions {
   std::string device;
   ValidationMode validation = ValidationMode::Auto;
+  SerEmulation emulation = SerEmulation::Auto;
   int attempt = 0;
   std::vector<FaultRule> faults;
 };

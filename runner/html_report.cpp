@@ -60,6 +60,7 @@ std::string htmlReport(const Report& report, const Baseline* baseline) {
         << status;
     for (Status t : r.retries) out << ", retry: " << statusName(t);
     if (baseline) out << " (" << verdictName(judge(*baseline, r)) << ")";
+    if (!r.result.serEmulation.empty()) out << "<br><small>SER emulated: " << xmlEscape(r.result.serEmulation) << "</small>";
     out << "</td><td>" << secs << "</td><td><pre>" << xmlEscape(r.result.message) << "</pre>";
     if (!r.output.empty())
       out << "<details><summary>output</summary><pre>" << xmlEscape(r.output) << "</pre></details>";

@@ -43,6 +43,9 @@ std::string junitXml(const Report& report, const Baseline* baseline) {
     const std::string name = dot == std::string::npos ? r.name : r.name.substr(dot + 1);
     cases << "    <testcase classname=\"" << xmlEscape(cls) << "\" name=\"" << xmlEscape(name) << "\" time=\""
           << seconds(r.seconds) << "\">\n";
+    if (!r.result.serEmulation.empty())
+      cases << "      <properties><property name=\"ser_emulation\" value=\"" << xmlEscape(r.result.serEmulation)
+            << "\"/></properties>\n";
     const Status s = r.result.status;
     const std::string message = std::string(statusName(s)) + (r.result.message.empty() ? "" : ": " + r.result.message);
     const Verdict v = baseline ? judge(*baseline, r) : (isFailure(s) ? Verdict::NewFailure : Verdict::Expected);

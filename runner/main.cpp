@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
              "the results match the baseline), 1 a case failed, 2 bad usage, 3 no Vulkan device, 4 no case "
              "selected, 5 bad input or output file.");
   bool list = false, measure = false, isolate = false, child = false;
-  std::string filter = "*", tier = "default", device, validation = "auto", shard, fails, flakes, skips, results, resume;
+  std::string filter = "*", tier = "default", device, validation = "auto", serEmulation = "auto", shard, fails, flakes, skips, results, resume;
   Outputs outputs;
   std::vector<std::string> caselists, merge, childCases;
   unsigned jobs = 1;
@@ -115,6 +115,11 @@ int main(int argc, char** argv) {
   app.add_flag("--measure", measure, "print the largest error observed per float field, next to its tolerance");
   app.add_option("--validation", validation, "Khronos validation layer: on (required), off, auto (if present)")
       ->check(CLI::IsMember({"on", "off", "auto"}));
+  app.add_option("--ser-emulation", serEmulation,
+                 "SER through VK_LAYER_SER_emulation: auto (on lavapipe without SER only), on (every device, native "
+                 "SER hidden), off")
+      ->check(CLI::IsMember({"on", "off", "auto"}))
+      ->default_str("auto");
   auto* isolation = app.add_option_group("isolation", "run cases in child processes (each of these implies --isolate)");
   isolation->add_flag("--isolate", isolate, "run cases in child processes: crashes and hangs become Crash and Timeout");
   isolation->add_option("--results", results, "append each result to FILE (JSON lines) as it ends")->type_name("FILE");
@@ -156,6 +161,7 @@ int main(int argc, char** argv) {
   const auto mode = validation == "on"    ? ser::ValidationMode::Required
                     : validation == "off" ? ser::ValidationMode::Off
                                           : ser::ValidationMode::Auto;
+  const ser::SerEmulation emulation = *ser::parseSerEmulation(serEmulation);
   std::vector<ser::FaultRule> faults;
   try {
     faults = ser::faultsFromEnvironment();
@@ -177,7 +183,7 @@ int main(int argc, char** argv) {
         }
         cases.push_back(&*it);
       }
-      return ser::runChild({device, mode, attempt, faults}, cases);
+      return ser::runChild({device, mode, emulation, attempt, faults}, cases);
     }
 
     const ser::Baseline baseline = ser::Baseline::load(fails, flakes, skips);
@@ -222,7 +228,8 @@ int main(int argc, char** argv) {
     if (isolate) {
       printTier();
       ser::IsolatedOptions o;
-      o.supervisor.childCommand = {ser::selfExecutable(), "--child", "--device", device, "--validation", validation};
+      o.supervisor.childCommand = {ser::selfExecutable(), "--child",     "--device", device, "--validation",
+                                    validation,           "--ser-emulation", serEmulation};
       o.supervisor.jobs = jobs;
       o.supervisor.batchSize = batchSize;
       o.supervisor.timeoutSeconds = timeout;
@@ -239,7 +246,8 @@ int main(int argc, char** argv) {
       return outcome.exitCode != ser::kExitOk ? outcome.exitCode : status;
     }
 
-    ser::Instance instance(mode);
+    const std::unique_ptr<ser::Instance> instancePtr = ser::Instance::open(mode, emulation, device);
+    ser::Instance& instance = *instancePtr;
     const ser::DeviceInfo& info = instance.select(device);
     std::cout << ser::formatDeviceReport(info);
     std::cout << "  validation layer:     " << (instance.validationEnabled() ? "on" : "off") << "\n";

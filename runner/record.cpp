@@ -21,6 +21,7 @@ nlohmann::json recordJson(const CaseRecord& r) {
   if (!r.errors.is_null()) j["errors"] = r.errors;
   if (!r.images.is_null()) j["images"] = r.images;
   if (r.validationErrors) j["validation_errors"] = r.validationErrors;
+  if (!r.result.serEmulation.empty()) j["ser_emulation"] = r.result.serEmulation;
   if (!r.retries.empty()) {
     j["retries"] = nlohmann::json::array();
     for (Status s : r.retries) j["retries"].push_back(statusName(s));
@@ -56,6 +57,7 @@ CaseRecord recordFromJson(const nlohmann::json& j) {
   if (auto it = j.find("images"); it != j.end()) r.images = *it;
   if (auto it = j.find("validation_errors"); it != j.end() && it->is_number_unsigned())
     r.validationErrors = it->get<size_t>();
+  if (auto it = j.find("ser_emulation"); it != j.end() && it->is_string()) r.result.serEmulation = it->get<std::string>();
   return r;
 }
 

@@ -25,8 +25,8 @@ struct CaseRecord {
   bool flaky() const;
 };
 
-// {"name", "status", "message", "seconds"} plus "output", "errors", "images", "validation_errors" and
-// "retries" when they hold something.
+// {"name", "status", "message", "seconds"} plus "output", "errors", "images", "validation_errors",
+// "ser_emulation" and "retries" when they hold something.
 nlohmann::json recordJson(const CaseRecord& record);
 // The inverse for one attempt's record (no "retries"). Throws std::runtime_error naming the bad field.
 CaseRecord recordFromJson(const nlohmann::json& j);

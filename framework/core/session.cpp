@@ -63,6 +63,7 @@ Result runCase(Session& session, const Case& c) {
     if (auto reason = c.supported(session.info())) return Result::notSupported(*reason);
   ValidationLog::get().takeErrors();  // messages from before this case belong to no case
   Result result = runGuarded(session, c);
+  if (c.features.has(Feature::SerExt) || c.features.has(Feature::SerNv)) result.serEmulation = session.info().serEmulation;
   const auto errors = ValidationLog::get().takeErrors();
   if (!errors.empty() && !isFailure(result.status)) {
     std::string message = std::to_string(errors.size()) + " validation error(s); first: " + errors.front();

@@ -35,6 +35,9 @@ struct Result {
   std::string message;
   // Largest observed error per float field against the reference (cases that compare floats set it).
   std::shared_ptr<const ErrorStats> errors;
+  // Set when the case ran SER through VK_LAYER_SER_emulation: DeviceInfo::serEmulation (which layer, which
+  // version). Every report carries it, so an emulated result is never taken for the driver's.
+  std::string serEmulation;
 
   static Result pass(std::string message = {}) { return {Status::Pass, std::move(message)}; }
   static Result fail(std::string message) { return {Status::Fail, std::move(message)}; }

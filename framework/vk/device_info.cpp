@@ -55,6 +55,7 @@ DeviceInfo queryDeviceInfo(VkPhysicalDevice device, uint32_t index) {
 
   info.name = props.properties.deviceName;
   info.driverName = driver.driverName;
+  info.driverId = driver.driverID;
   info.driverInfo = driver.driverInfo;
   info.driverVersion = props.properties.driverVersion;
   info.apiVersion = props.properties.apiVersion;
@@ -185,7 +186,9 @@ std::string formatDeviceReport(const DeviceInfo& d) {
     << "  ray tracing pipeline: " << yesNo(d.supported.has(Feature::RayTracingPipeline)) << "\n"
     << "  ray query:            " << yesNo(d.supported.has(Feature::RayQuery)) << "\n"
     << "  EXT SER:              " << serLine(d.serExt) << "\n"
-    << "  NV SER:               " << serLine(d.serNv) << "\n";
+    << "  NV SER:               " << serLine(d.serNv) << "\n"
+    << "  SER emulation:        " << (d.serEmulation.empty() ? "no (SER, where present, is the driver's)" : d.serEmulation)
+    << "\n";
   if (d.rayTracing)
     o << "  limits:               subgroup size " << d.subgroupSize << ", shaderGroupHandleSize "
       << d.rayTracing->shaderGroupHandleSize << ", maxRayRecursionDepth " << d.rayTracing->maxRayRecursionDepth
@@ -208,7 +211,8 @@ nlohmann::json deviceReportJson(const DeviceInfo& d) {
                       {"position_fetch", d.supported.has(Feature::PositionFetch)},
                       {"motion_blur", d.supported.has(Feature::MotionBlur)},
                       {"ser_ext", serJson(d.serExt)},
-                      {"ser_nv", serJson(d.serNv)}};
+                      {"ser_nv", serJson(d.serNv)},
+                      {"ser_emulation", d.serEmulation.empty() ? nlohmann::json(nullptr) : nlohmann::json(d.serEmulation)}};
   return j;
 }
 

@@ -47,9 +47,22 @@ std::string lower(std::string s) {
   return s;
 }
 
+// The layer's own report of itself: "VK_LAYER_SER_emulation 1.0.0", or nothing when the loader lacks it.
+std::optional<std::string> layerVersion(const char* name) {
+  uint32_t count = 0;
+  vkEnumerateInstanceLayerProperties(&count, nullptr);
+  std::vector<VkLayerProperties> layers(count);
+  vkEnumerateInstanceLayerProperties(&count, layers.data());
+  for (const VkLayerProperties& l : layers)
+    if (std::strcmp(l.layerName, name) == 0)
+      return std::string(name) + " " + std::to_string(l.implementationVersion >> 22) + "." +
+             std::to_string((l.implementationVersion >> 12) & 0x3FF) + "." + std::to_string(l.implementationVersion & 0xFFF);
+  return std::nullopt;
+}
+
 }  // namespace
 
-Instance::Instance(ValidationMode validation) {
+Instance::Instance(ValidationMode validation, EmulationLayer emulation) {
   if (volkInitialize() != VK_SUCCESS)
     throw NoDeviceError("no Vulkan loader found (libvulkan.so.1); install one, e.g. the libvulkan1 package");
 
@@ -65,6 +78,17 @@ Instance::Instance(ValidationMode validation) {
   app.apiVersion = VK_API_VERSION_1_3;
   std::vector<const char*> layers, extensions;
   if (validation_) layers.push_back(kValidationLayer);
+  std::string emulated;
+  if (emulation != EmulationLayer::None) {
+    const std::string folder = exposeEmulationLayer(emulation);
+    const std::optional<std::string> version = layerVersion(kSerEmulationLayer);
+    if (!version)
+      throw NoDeviceError(std::string(kSerEmulationLayer) + " is needed (--ser-emulation) but the loader does not find " +
+                          "it in " + folder + "; build the project (runner/setup) or pass --ser-emulation=off");
+    emulated = *version + (emulation == EmulationLayer::Force ? " (on: native SER hidden)" : " (auto)");
+    // After validation in the list: the application (and validation) sit above the emulation.
+    layers.push_back(kSerEmulationLayer);
+  }
   if (debugUtils) extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
 
   VkDebugUtilsMessengerCreateInfoEXT messenger{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
@@ -93,7 +117,13 @@ Instance::Instance(ValidationMode validation) {
   vkEnumeratePhysicalDevices(instance_, &count, nullptr);
   std::vector<VkPhysicalDevice> physical(count);
   vkEnumeratePhysicalDevices(instance_, &count, physical.data());
-  for (uint32_t i = 0; i < count; ++i) devices_.push_back(queryDeviceInfo(physical[i], i));
+  for (uint32_t i = 0; i < count; ++i) {
+    devices_.push_back(queryDeviceInfo(physical[i], i));
+    DeviceInfo& d = devices_.back();
+    // The layer's auto mode leaves devices with native SER alone; the suite asks for it only on lavapipe.
+    const bool byLayer = emulation == EmulationLayer::Force || d.driverId == VK_DRIVER_ID_MESA_LLVMPIPE;
+    if (!emulated.empty() && byLayer && (d.serExt || d.serNv)) d.serEmulation = emulated;
+  }
   if (devices_.empty())
     throw NoDeviceError("the Vulkan loader found no physical device (check VK_DRIVER_FILES)");
 }
@@ -114,6 +144,14 @@ const DeviceInfo& Instance::select(const std::string& selector) const {
   std::string names;
   for (const DeviceInfo& d : devices_) names += "\n  " + std::to_string(d.index) + ": " + d.name;
   throw NoDeviceError("no Vulkan device matches --device '" + selector + "'; devices found:" + names);
+}
+
+std::unique_ptr<Instance> Instance::open(ValidationMode validation, SerEmulation emulation, const std::string& selector) {
+  EmulationLayer layer = EmulationLayer::None;
+  if (emulation == SerEmulation::On) layer = EmulationLayer::Force;
+  if (emulation == SerEmulation::Auto && emulatesByDefault(Instance(ValidationMode::Off).select(selector)))
+    layer = EmulationLayer::Auto;
+  return std::make_unique<Instance>(validation, layer);
 }
 
 }  // namespace ser

@@ -2,6 +2,7 @@
 // physical devices with their DeviceInfo.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -10,6 +11,7 @@
 #include <volk.h>
 
 #include "framework/vk/device_info.h"
+#include "framework/vk/ser_emulation.h"
 
 namespace ser {
 
@@ -22,7 +24,9 @@ struct NoDeviceError : std::runtime_error {
 
 class Instance {
  public:
-  explicit Instance(ValidationMode validation);
+  // With `emulation`, VK_LAYER_SER_emulation is loaded below the validation layer (so validation checks what
+  // the application does with SER, never the layer's lowering), and every device is marked serEmulation.
+  explicit Instance(ValidationMode validation, EmulationLayer emulation = EmulationLayer::None);
   ~Instance();
   Instance(const Instance&) = delete;
   Instance& operator=(const Instance&) = delete;
@@ -32,6 +36,10 @@ class Instance {
   const std::vector<DeviceInfo>& devices() const { return devices_; }
   // --device: an index, or a case-insensitive substring of the device name. Empty: the first device.
   const DeviceInfo& select(const std::string& selector) const;
+
+  // --ser-emulation: which layer mode the device `selector` needs (auto: emulatesByDefault, decided on an
+  // instance without the layer), then the instance for the run.
+  static std::unique_ptr<Instance> open(ValidationMode validation, SerEmulation emulation, const std::string& selector);
 
  private:
   VkInstance instance_ = VK_NULL_HANDLE;

@@ -13,6 +13,7 @@ SER_PACKAGES=(
   "glslang-dev 16.3"
   "glslang-tools 16.3"
   "spirv-tools 2025.1"
+  "spirv-headers -"
   "libgtest-dev 1.14"
   "libglm-dev 1.0"
   "nlohmann-json3-dev 3.11"
