@@ -48,7 +48,7 @@ std::vector<HitInput> recordHitInputs(const Scene& scene, const std::vector<Expe
   std::vector<HitInput> inputs(std::max<size_t>(scene.rays.size(), 1));
   if (isFromQuery(construct)) {
     // The record index passed to record-from-query: the hit's own for a certain hit, else the miss index
-    // (what a miss from the query records).
+    // (a query that commits nothing records an empty object, which has no index).
     for (size_t i = 0; i < scene.rays.size(); ++i) {
       const RayOutcome& o = rays.at(i).outcome;
       inputs[i].valid = 1;
@@ -133,10 +133,17 @@ RayExpectation expectationFor(const ProbeKey& key, const Scene& scene, size_t i,
   // A set SBT record index is what the getter returns and the record that executes.
   if (key.construct == Construct::TraceSetSbtIndex && input.valid && e.kind == ObjectKind::Hit)
     e.expected.sbtRecordIndex = input.sbtRecordIndex;
-  // Record-from-query encodes the index it is given, for a hit and for a miss alike.
   if (isFromQuery(key.construct)) {
+    // A query that committed nothing gives an empty object, not a miss: the Khronos CTS checks
+    // hitObjectIsEmptyEXT and that no miss shader runs (record_from_query_empty, _proceed), and D3D12's
+    // HitObject::FromRayQuery returns "a NOP object" when no hit is committed.
+    if (e.kind == ObjectKind::Miss) {
+      e.kind = ObjectKind::Empty;
+      e.expected = HitRecord{};
+      return e;
+    }
+    // A committed hit encodes the record index it is given.
     e.expected.sbtRecordIndex = input.sbtRecordIndex;
-    e.expected.missIndex = input.sbtRecordIndex;
   }
   return e;
 }
@@ -154,9 +161,10 @@ bool constructMakes(const ProbeKey& key, ObjectKind kind) {
     case Construct::RecordHit:
     case Construct::RecordHitWithIndex: return kind == ObjectKind::Hit || kind == ObjectKind::Empty;
     case Construct::Trace:
-    case Construct::TraceSetSbtIndex:
+    case Construct::TraceSetSbtIndex: return kind == ObjectKind::Hit || kind == ObjectKind::Miss;
+    // A query that commits nothing records an empty object (expectationFor).
     case Construct::FromQuery:
-    case Construct::FromQueryHitKind: return kind == ObjectKind::Hit || kind == ObjectKind::Miss;
+    case Construct::FromQueryHitKind: return kind == ObjectKind::Hit || kind == ObjectKind::Empty;
   }
   return false;
 }
@@ -173,10 +181,13 @@ ObjectKind certainKind(const ProbeKey& key, const Ray& ray, const RayOutcome& ou
     case Construct::RecordHitWithIndex: return input.valid ? ObjectKind::Hit : ObjectKind::Empty;
     case Construct::Trace:
     case Construct::TraceSetSbtIndex:
+      if (allHits(outcome)) return ObjectKind::Hit;
+      if (allMisses(outcome)) return ObjectKind::Miss;
+      return ObjectKind::Unknown;
     case Construct::FromQuery:
     case Construct::FromQueryHitKind:
       if (allHits(outcome)) return ObjectKind::Hit;
-      if (allMisses(outcome)) return ObjectKind::Miss;
+      if (allMisses(outcome)) return ObjectKind::Empty;
       return ObjectKind::Unknown;
   }
   return ObjectKind::Unknown;
