@@ -183,10 +183,14 @@ std::vector<Case> reorderHitObjectFamily() {
           if (d->scene->name != "multi_instance" && d->scene->name != "mixed_triangles_aabbs") continue;
           for (uint32_t bits = 0; bits <= 32; ++bits)
             for (ProbeHint h : {ProbeHint::Zero, ProbeHint::AllOnes, ProbeHint::AboveBits, ProbeHint::Uniform,
-                                ProbeHint::PerLane, ProbeHint::InstanceId, ProbeHint::GeometryIndex, ProbeHint::SbtRecord})
+                                ProbeHint::PerLane, ProbeHint::InstanceId, ProbeHint::GeometryIndex, ProbeHint::SbtRecord}) {
+              // The fused trace form takes its hint before it traces: a hint taken from the hit would be
+              // read from the still empty object, a constant that `uniform` already covers.
+              if (r == ProbeReorder::TraceReorderExecuteHint && hintFromHit(h)) continue;
               cases.push_back({prefix + "bits_" + std::to_string(bits) + "." + probeHintName(h) + "." + d->scene->name,
                                features, nullptr,
                                [key, data, all, h, bits](Session& s) { return runGetters(s, key, *data, all, h, bits); }});
+            }
           continue;
         }
         if (!coreScene(*d->scene)) continue;

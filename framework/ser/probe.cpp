@@ -84,6 +84,10 @@ bool probeReorderHasHint(ProbeReorder r) {
          r == ProbeReorder::TraceReorderExecuteHint;
 }
 
+bool hintFromHit(ProbeHint h) {
+  return h == ProbeHint::InstanceId || h == ProbeHint::GeometryIndex || h == ProbeHint::SbtRecord;
+}
+
 const char* probeHintName(ProbeHint h) {
   switch (h) {
     case ProbeHint::Zero: return "zero";

@@ -68,6 +68,8 @@ bool probeReorderHasHint(ProbeReorder r);
 // The hint given to a hinted reorder: the five of reorder.h plus three derived from the hit.
 enum class ProbeHint : uint32_t { Zero, AllOnes, AboveBits, Uniform, PerLane, InstanceId, GeometryIndex, SbtRecord };
 const char* probeHintName(ProbeHint h);
+// Whether the hint is taken from what the hit object hit (instance, geometry, SBT record).
+bool hintFromHit(ProbeHint h);
 
 struct ProbeKey {
   Dialect dialect;
