@@ -21,3 +21,41 @@ if(TARGET ser_framework)
   gtest_discover_tests(layer_lower_tests TEST_PREFIX layer/ DISCOVERY_TIMEOUT 60)
 endif()
 # ==== END spirv/lower targets ====
+
+# ==== BEGIN runtime targets (the Vulkan layer VK_LAYER_SER_emulation and its tests) ====
+find_package(VulkanUtilityLibraries CONFIG REQUIRED)
+file(GLOB SER_LAYER_RUNTIME_SOURCES CONFIGURE_DEPENDS runtime/*.cpp)
+add_library(VkLayer_ser_emulation SHARED ${SER_LAYER_RUNTIME_SOURCES})
+target_include_directories(VkLayer_ser_emulation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(VkLayer_ser_emulation PRIVATE Vulkan::Headers Vulkan::UtilityHeaders Vulkan::SafeStruct)
+# Only vkNegotiateLoaderLayerInterfaceVersion is exported; the rest is reached through it.
+set_target_properties(VkLayer_ser_emulation PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  POSITION_INDEPENDENT_CODE ON)
+target_link_options(VkLayer_ser_emulation PRIVATE -Wl,--no-undefined)
+# The lowering (lower/, target ser_layer_lower) when it exists; until then a stub that refuses SER modules.
+set(SER_LAYER_LOWER_TARGET ser_layer_lower CACHE STRING "Target providing serlayer::lowerPipeline")
+if(TARGET ${SER_LAYER_LOWER_TARGET})
+  target_link_libraries(VkLayer_ser_emulation PRIVATE ${SER_LAYER_LOWER_TARGET})
+else()
+  message(STATUS "layer: ${SER_LAYER_LOWER_TARGET} not defined, building the runtime with the lowering stub")
+  target_sources(VkLayer_ser_emulation PRIVATE runtime/lower_stub/lower_stub.cpp)
+endif()
+
+# The manifest names the library by absolute path, so VK_ADD_LAYER_PATH=<build>/layer finds both.
+set(SER_LAYER_LIBRARY "$<TARGET_FILE:VkLayer_ser_emulation>")
+set(SER_LAYER_API_VERSION "${VulkanHeaders_VERSION}")
+configure_file(VkLayer_ser_emulation.json.in ${CMAKE_CURRENT_BINARY_DIR}/VkLayer_ser_emulation.json.gen @ONLY)
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/VkLayer_ser_emulation.json
+  INPUT ${CMAKE_CURRENT_BINARY_DIR}/VkLayer_ser_emulation.json.gen)
+
+file(GLOB SER_LAYER_RUNTIME_TESTS CONFIGURE_DEPENDS tests/runtime_*.cpp)
+if(SER_LAYER_RUNTIME_TESTS)
+  add_executable(layer_runtime_tests ${SER_LAYER_RUNTIME_TESTS})
+  target_link_libraries(layer_runtime_tests PRIVATE Vulkan::Headers volk::volk GTest::gtest_main
+    glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits)
+  add_dependencies(layer_runtime_tests VkLayer_ser_emulation)
+  gtest_discover_tests(layer_runtime_tests TEST_PREFIX "layer/" DISCOVERY_MODE PRE_TEST
+    PROPERTIES ENVIRONMENT
+    "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json;VK_ADD_LAYER_PATH=${CMAKE_CURRENT_BINARY_DIR};VK_SER_EMULATION_TEST_HOOKS=1")
+endif()
+# ==== END runtime targets ====

@@ -1,0 +1,241 @@
+// Pipeline layouts (widened for the DispatchInfo push constant), shader module copies, and ray tracing
+// pipeline creation through the lowering.
+#include <cstring>
+
+#include <vulkan/utility/vk_safe_struct.hpp>
+
+#include "lower/lower.h"
+#include "runtime/intercepts.h"
+#include "runtime/pnext.h"
+#include "runtime/state.h"
+
+static_assert(serlayer::kSlotWords == serlayer::rt::kSlotWords);
+static_assert(serlayer::kDispatchInfoEntryWord == serlayer::rt::kDispatchHeaderWords);
+static_assert(serlayer::kDispatchInfoEntryWords == serlayer::rt::kAsEntryWords);
+
+namespace serlayer::rt {
+
+namespace {
+
+constexpr VkShaderStageFlags kRtStages = VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_ANY_HIT_BIT_KHR |
+                                         VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR | VK_SHADER_STAGE_MISS_BIT_KHR |
+                                         VK_SHADER_STAGE_INTERSECTION_BIT_KHR | VK_SHADER_STAGE_CALLABLE_BIT_KHR;
+
+bool overlaps(const VkPushConstantRange& r, uint32_t offset, uint32_t size) {
+  return r.offset < offset + size && offset < r.offset + r.size;
+}
+
+std::vector<uint32_t> stageSpirv(DeviceData& dev, const VkPipelineShaderStageCreateInfo& s, bool& known) {
+  known = true;
+  if (s.module) {
+    auto it = dev.modules.find(s.module);
+    if (it != dev.modules.end()) return it->second;
+  } else if (auto* mci = findInChain<VkShaderModuleCreateInfo>(s.pNext, VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO)) {
+    return {mci->pCode, mci->pCode + mci->codeSize / 4};  // maintenance5: the module inline
+  }
+  known = false;  // e.g. a module identifier (VK_EXT_shader_module_identifier): the code is not ours to see
+  return {};
+}
+
+VkShaderModule makeModule(DeviceData& dev, const std::vector<uint32_t>& words) {
+  VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+  ci.codeSize = words.size() * 4;
+  ci.pCode = words.data();
+  VkShaderModule m = VK_NULL_HANDLE;
+  dev.vt.CreateShaderModule(dev.device, &ci, nullptr, &m);
+  return m;
+}
+
+// The substituted create info of one lowered pipeline, and what keeps its arrays alive.
+struct Rewritten {
+  VkRayTracingPipelineCreateInfoKHR ci{};
+  std::vector<vku::safe_VkPipelineShaderStageCreateInfo> safeStages;
+  std::vector<VkPipelineShaderStageCreateInfo> stages;
+  std::vector<VkRayTracingShaderGroupCreateInfoKHR> groups;
+  std::vector<VkShaderModule> modules;  // destroyed once the pipelines exist (allowed: spec 10.1)
+  PipelineInfo info;
+};
+
+// Returns an empty string on success, else why the pipeline cannot be created.
+std::string rewrite(DeviceData& dev, const VkRayTracingPipelineCreateInfoKHR& in, const PipelineLowering& low,
+                    Rewritten& out) {
+  if ((in.flags & VK_PIPELINE_CREATE_LIBRARY_BIT_KHR) || (in.pLibraryInfo && in.pLibraryInfo->libraryCount))
+    return "pipeline libraries are not supported with SER (the lowering needs the whole pipeline)";
+  auto layout = dev.layouts.find(in.layout);
+  if (layout == dev.layouts.end()) return "unknown pipeline layout";
+  if (layout->second.conflict)
+    return "the pipeline layout's push constant ranges use bytes [" + std::to_string(dev.pushOffset) + ", " +
+           std::to_string(dev.pushOffset + 8) + "), which the emulation needs for its dispatch address";
+  const LoweringOptions opts{dev.pushOffset, dev.positionFetch};
+  std::vector<uint32_t> capture = captureClosestHit(opts);  // may throw LoweringError
+
+  out.ci = in;
+  for (uint32_t i = 0; i < in.stageCount; ++i) {
+    out.safeStages.emplace_back(&in.pStages[i]);
+    // VUID-VkPipelineShaderStageCreateInfo-stage-06845: no inline module once module is set.
+    vku::RemoveFromPnext(out.safeStages.back(), VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO);
+    out.modules.push_back(makeModule(dev, low.stages[i]));
+    if (!out.modules.back()) return "creating a lowered shader module failed";
+  }
+  out.modules.push_back(makeModule(dev, capture));
+  if (!out.modules.back()) return "creating the capture closest-hit module failed";
+  for (uint32_t i = 0; i < in.stageCount; ++i) {
+    VkPipelineShaderStageCreateInfo s = *out.safeStages[i].ptr();
+    s.module = out.modules[i];
+    out.stages.push_back(s);
+  }
+  const uint32_t captureIndex = in.stageCount;
+  VkPipelineShaderStageCreateInfo cs{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+  cs.stage = VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR;
+  cs.module = out.modules.back();
+  cs.pName = "main";
+  out.stages.push_back(cs);
+  // A hit-object trace must learn about every hit, so every hit group gets a closest-hit.
+  out.groups.assign(in.pGroups, in.pGroups + in.groupCount);
+  for (auto& g : out.groups)
+    if (g.type != VK_RAY_TRACING_SHADER_GROUP_TYPE_GENERAL_KHR && g.closestHitShader == VK_SHADER_UNUSED_KHR)
+      g.closestHitShader = captureIndex;
+  out.ci.stageCount = static_cast<uint32_t>(out.stages.size());
+  out.ci.pStages = out.stages.data();
+  out.ci.pGroups = out.groups.data();
+
+  out.info.layout = in.layout;
+  for (const AsBinding& b : low.asBindings) out.info.asBindings.push_back({b.set, b.binding, b.count, b.firstEntry});
+  out.info.descriptorEntries = low.descriptorEntries;
+  out.info.needsTlasList = low.needsTlasList;
+  out.info.needsSelector = true;  // any lowered pipeline may execute a hit object
+  return {};
+}
+
+}  // namespace
+
+VKAPI_ATTR VkResult VKAPI_CALL CreatePipelineLayout(VkDevice device, const VkPipelineLayoutCreateInfo* ci,
+                                                    const VkAllocationCallbacks* alloc, VkPipelineLayout* out) {
+  DeviceData* dev = deviceOf(device);
+  const uint32_t po = dev->pushOffset;
+  LayoutInfo info;
+  std::vector<VkPushConstantRange> ranges(ci->pPushConstantRanges,
+                                          ci->pPushConstantRanges + ci->pushConstantRangeCount);
+  VkShaderStageFlags covered = 0;
+  for (VkPushConstantRange& r : ranges) {
+    if (overlaps(r, po, 8)) info.conflict = true;
+    if (!(r.stageFlags & kRtStages)) continue;
+    // VUID-VkPipelineLayoutCreateInfo-pPushConstantRanges-00292: a stage is in at most one range, so the
+    // range that has the stage grows to cover the layer's bytes.
+    const uint32_t end = std::max(r.offset + r.size, po + 8);
+    r.offset = std::min(r.offset, po);
+    r.size = end - r.offset;
+    covered |= r.stageFlags & kRtStages;
+  }
+  if (kRtStages & ~covered) ranges.push_back({kRtStages & ~covered, po, 8});
+  for (const VkPushConstantRange& r : ranges)
+    if (overlaps(r, po, 8)) info.pushStages |= r.stageFlags;
+  VkPipelineLayoutCreateInfo copy = *ci;
+  copy.pushConstantRangeCount = static_cast<uint32_t>(ranges.size());
+  copy.pPushConstantRanges = ranges.data();
+  VkResult r = dev->vt.CreatePipelineLayout(device, &copy, alloc, out);
+  if (r != VK_SUCCESS) return r;
+  std::lock_guard lock(dev->mu);
+  for (uint32_t i = 0; i < ci->setLayoutCount; ++i) {
+    auto it = dev->setLayouts.find(ci->pSetLayouts[i]);
+    info.setLayouts.push_back(it == dev->setLayouts.end() ? nullptr : it->second);
+  }
+  dev->layouts[*out] = std::move(info);
+  return VK_SUCCESS;
+}
+
+VKAPI_ATTR void VKAPI_CALL DestroyPipelineLayout(VkDevice device, VkPipelineLayout layout,
+                                                 const VkAllocationCallbacks* alloc) {
+  DeviceData* dev = deviceOf(device);
+  {
+    std::lock_guard lock(dev->mu);
+    dev->layouts.erase(layout);
+  }
+  dev->vt.DestroyPipelineLayout(device, layout, alloc);
+}
+
+VKAPI_ATTR VkResult VKAPI_CALL CreateShaderModule(VkDevice device, const VkShaderModuleCreateInfo* ci,
+                                                  const VkAllocationCallbacks* alloc, VkShaderModule* out) {
+  DeviceData* dev = deviceOf(device);
+  VkResult r = dev->vt.CreateShaderModule(device, ci, alloc, out);
+  if (r != VK_SUCCESS) return r;
+  std::lock_guard lock(dev->mu);
+  dev->modules[*out].assign(ci->pCode, ci->pCode + ci->codeSize / 4);
+  return VK_SUCCESS;
+}
+
+VKAPI_ATTR void VKAPI_CALL DestroyShaderModule(VkDevice device, VkShaderModule module,
+                                               const VkAllocationCallbacks* alloc) {
+  DeviceData* dev = deviceOf(device);
+  {
+    std::lock_guard lock(dev->mu);
+    dev->modules.erase(module);
+  }
+  dev->vt.DestroyShaderModule(device, module, alloc);
+}
+
+VKAPI_ATTR VkResult VKAPI_CALL CreateRayTracingPipelinesKHR(VkDevice device, VkDeferredOperationKHR deferred,
+                                                            VkPipelineCache cache, uint32_t count,
+                                                            const VkRayTracingPipelineCreateInfoKHR* cis,
+                                                            const VkAllocationCallbacks* alloc, VkPipeline* out) {
+  DeviceData* dev = deviceOf(device);
+  std::vector<VkRayTracingPipelineCreateInfoKHR> infos(cis, cis + count);
+  std::vector<std::unique_ptr<Rewritten>> rewritten(count);
+  auto failAll = [&](const std::string& message) {
+    layerMessage(message);
+    for (Rewritten* rw = nullptr; auto& p : rewritten)
+      if ((rw = p.get()))
+        for (VkShaderModule m : rw->modules) dev->vt.DestroyShaderModule(device, m, nullptr);
+    for (uint32_t i = 0; i < count; ++i) out[i] = VK_NULL_HANDLE;
+    return VK_ERROR_UNKNOWN;
+  };
+  bool anyLowered = false;
+  {
+    std::lock_guard lock(dev->mu);
+    for (uint32_t i = 0; i < count; ++i) {
+      std::vector<StageIn> stages;
+      bool allKnown = true;
+      for (uint32_t s = 0; s < cis[i].stageCount; ++s) {
+        bool known;
+        const VkPipelineShaderStageCreateInfo& st = cis[i].pStages[s];
+        stages.push_back({st.stage, stageSpirv(*dev, st, known), st.pName});
+        allKnown &= known;
+      }
+      if (!allKnown) continue;  // nothing the layer can inspect: the driver decides
+      try {
+        PipelineLowering low = lowerPipeline(stages, {dev->pushOffset, dev->positionFetch});
+        if (!low.usesSer) continue;  // untouched
+        rewritten[i] = std::make_unique<Rewritten>();
+        std::string why = rewrite(*dev, cis[i], low, *rewritten[i]);
+        if (!why.empty()) return failAll("ray tracing pipeline " + std::to_string(i) + ": " + why);
+        infos[i] = rewritten[i]->ci;
+        anyLowered = true;
+      } catch (const LoweringError& e) {
+        return failAll(e.what());
+      }
+    }
+  }
+  // A lowered pipeline is created synchronously: VK_OPERATION_NOT_DEFERRED_KHR tells the application the
+  // deferred operation did not take it (spec: vkCreateRayTracingPipelinesKHR return codes).
+  VkResult r = dev->vt.CreateRayTracingPipelinesKHR(device, anyLowered ? VK_NULL_HANDLE : deferred, cache, count,
+                                                    infos.data(), alloc, out);
+  if (anyLowered && deferred && r == VK_SUCCESS) r = VK_OPERATION_NOT_DEFERRED_KHR;
+  std::lock_guard lock(dev->mu);
+  for (uint32_t i = 0; i < count; ++i) {
+    if (!rewritten[i]) continue;
+    for (VkShaderModule m : rewritten[i]->modules) dev->vt.DestroyShaderModule(device, m, nullptr);
+    if (out[i]) dev->pipelines[out[i]] = std::move(rewritten[i]->info);
+  }
+  return r;
+}
+
+VKAPI_ATTR void VKAPI_CALL DestroyPipeline(VkDevice device, VkPipeline pipeline, const VkAllocationCallbacks* alloc) {
+  DeviceData* dev = deviceOf(device);
+  {
+    std::lock_guard lock(dev->mu);
+    dev->pipelines.erase(pipeline);
+  }
+  dev->vt.DestroyPipeline(device, pipeline, alloc);
+}
+
+}  // namespace serlayer::rt

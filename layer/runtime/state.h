@@ -1,0 +1,186 @@
+// Layer state: per instance, per device, and what the device tracks. Every intercept looks its object up
+// by dispatch key (the loader's dispatch pointer, shared by a device, its queues and command buffers).
+#pragma once
+
+#include <vulkan/vulkan.h>
+#include <vulkan/vk_layer.h>
+#include <vulkan/utility/vk_dispatch_table.h>
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include "runtime/memory.h"
+
+namespace serlayer::rt {
+
+enum class Mode { Auto, Force, Off };
+Mode mode();  // from VK_SER_EMULATION, read once
+
+inline constexpr const char* kLayerName = "VK_LAYER_SER_emulation";
+inline constexpr uint32_t kSlotWords = 76;       // DESIGN.md, side buffer slot
+inline constexpr uint32_t kDispatchHeaderWords = 24;
+inline constexpr uint32_t kAsEntryWords = 8;
+inline constexpr uint32_t kInstanceBytes = 64;   // sizeof(VkAccelerationStructureInstanceKHR)
+inline constexpr uint32_t kMinSelectorRecords = 64;
+
+inline void* dispatchKey(const void* handle) { return *static_cast<void* const*>(handle); }
+
+struct InstanceData {
+  VkInstance instance = VK_NULL_HANDLE;
+  VkuInstanceDispatchTable vt{};
+  uint32_t apiVersion = VK_API_VERSION_1_0;
+  std::mutex mu;
+  std::unordered_map<VkPhysicalDevice, bool> emulates;  // cached per physical device
+};
+
+// The emulation decision for a physical device (mode, its extensions).
+bool physicalDeviceEmulates(InstanceData& inst, VkPhysicalDevice pd);
+
+struct SetLayoutInfo {
+  struct Binding { VkDescriptorType type; uint32_t count; };
+  std::map<uint32_t, Binding> bindings;  // ordered: writes roll over to the next binding (spec 14.2.4)
+  bool pushDescriptor = false;
+};
+using SetLayoutPtr = std::shared_ptr<const SetLayoutInfo>;
+
+// Acceleration-structure contents of one descriptor set (only AS bindings are kept).
+struct SetContents {
+  SetLayoutPtr layout;
+  std::map<uint32_t, std::vector<VkAccelerationStructureKHR>> as;
+  void resize(uint32_t variableCount, bool hasVariable);
+  // Writes count handles from (binding, element), rolling over to the following bindings.
+  void write(uint32_t binding, uint32_t element, uint32_t count, const VkAccelerationStructureKHR* handles);
+  VkAccelerationStructureKHR get(uint32_t binding, uint32_t element) const;
+};
+
+struct LayoutInfo {
+  std::vector<SetLayoutPtr> setLayouts;
+  VkShaderStageFlags pushStages = 0;  // stages of the ranges covering [pushOffset, pushOffset + 8)
+  bool conflict = false;              // an application range already used those bytes
+};
+
+struct PipelineInfo {
+  VkPipelineLayout layout = VK_NULL_HANDLE;
+  struct AsBinding { uint32_t set, binding, count, firstEntry; };
+  std::vector<AsBinding> asBindings;
+  uint32_t descriptorEntries = 0;
+  bool needsTlasList = false;
+  bool needsSelector = false;
+  std::vector<VkShaderModule> layerModules;  // destroyed with the pipeline
+};
+
+struct BufferInfo {
+  VkDeviceSize size = 0;
+  VkBufferUsageFlags2 usage = 0;
+  VkDeviceAddress address = 0;  // 0 until bound and queried
+};
+
+struct AccelInfo {
+  VkAccelerationStructureTypeKHR type{};
+  VkDeviceAddress address = 0;
+  std::shared_ptr<LayerBuffer> instances;  // the layer's copy of the instances of the last build
+  uint32_t instanceCount = 0;
+  std::vector<std::shared_ptr<LayerBuffer>> retired;  // outgrown copies a pending command may still read
+};
+
+struct TemplateInfo {
+  struct Entry { uint32_t binding, element, count; size_t offset, stride; };
+  std::vector<Entry> asEntries;
+  VkDescriptorUpdateTemplateType type{};
+  VkPipelineLayout pipelineLayout = VK_NULL_HANDLE;
+  uint32_t set = 0;
+  VkPipelineBindPoint bindPoint{};
+};
+
+// One vkCmdTraceRaysKHR of a lowered pipeline, completed at submit.
+struct DispatchRecord {
+  uint32_t* info = nullptr;  // mapped DispatchInfo words
+  uint32_t capacityEntries = 0;
+  uint32_t hitRecords = 0;
+  bool needsSelector = false;
+  bool needsTlasList = false;
+  uint32_t descriptorEntries = 0;
+  std::vector<PipelineInfo::AsBinding> asBindings;
+  std::vector<VkDescriptorSet> sets;                        // bound at the trace, by set index
+  std::map<uint32_t, std::shared_ptr<SetContents>> pushed;  // push descriptors, snapshot at the trace
+};
+
+struct CmdState {
+  VkCommandPool pool = VK_NULL_HANDLE;
+  bool failed = false;
+  std::string failMessage;
+  VkPipeline rtPipeline = VK_NULL_HANDLE;
+  std::vector<VkDescriptorSet> rtSets;
+  std::map<uint32_t, std::shared_ptr<SetContents>> rtPushed;
+  std::vector<DispatchRecord> dispatches;
+  std::vector<VkCommandBuffer> secondaries;  // vkCmdExecuteCommands: their dispatches complete with ours
+  Arena hostArena{true};
+  Arena deviceArena{false};
+  void fail(const std::string& message);
+  void clearRecording(struct DeviceData& dev);  // begin / reset
+};
+
+struct Selector {
+  LayerBuffer triBlasBuf, aabbBlasBuf;
+  VkAccelerationStructureKHR triBlas = VK_NULL_HANDLE, aabbBlas = VK_NULL_HANDLE;
+  VkDeviceAddress triBlasAddr = 0, aabbBlasAddr = 0;
+  struct Tlas { LayerBuffer buf; VkAccelerationStructureKHR as; VkDeviceAddress address; uint32_t records; };
+  std::vector<Tlas> built;  // immutable once built; the last is the current one
+  uint32_t wanted = 0;      // records asked for by recorded dispatches
+};
+
+struct DeviceData {
+  VkDevice device = VK_NULL_HANDLE;
+  VkPhysicalDevice physicalDevice = VK_NULL_HANDLE;
+  InstanceData* instance = nullptr;
+  VkuDeviceDispatchTable vt{};
+  PFN_vkSetDeviceLoaderData setLoaderData = nullptr;
+  bool emulate = false;  // SER emulated on this device and enabled by the application
+  bool rayQuery = false, positionFetch = false;
+  VkPhysicalDeviceProperties props{};
+  VkPhysicalDeviceRayTracingPipelinePropertiesKHR rtProps{};
+  VkPhysicalDeviceAccelerationStructurePropertiesKHR asProps{};
+  VkPhysicalDeviceMemoryProperties memProps{};
+  uint32_t pushOffset = 0;
+
+  std::mutex mu;  // guards everything below
+  std::unordered_map<VkShaderModule, std::vector<uint32_t>> modules;
+  std::unordered_map<VkPipelineLayout, LayoutInfo> layouts;
+  std::unordered_map<VkPipeline, PipelineInfo> pipelines;
+  std::unordered_map<VkBuffer, BufferInfo> buffers;
+  std::map<VkDeviceAddress, VkBuffer> byAddress;  // interval starts; see tracking_buffers.cpp
+  VkDeviceSize maxBufferSize = 0;
+  std::unordered_map<VkAccelerationStructureKHR, AccelInfo> accels;
+  std::unordered_map<VkDescriptorSetLayout, SetLayoutPtr> setLayouts;
+  std::unordered_map<VkDescriptorSet, std::shared_ptr<SetContents>> sets;
+  std::unordered_map<VkDescriptorPool, std::unordered_set<VkDescriptorSet>> poolSets;
+  std::unordered_map<VkDescriptorUpdateTemplate, TemplateInfo> templates;
+  std::unordered_map<VkCommandBuffer, std::unique_ptr<CmdState>> cmds;
+  std::unordered_map<VkCommandPool, std::unordered_set<VkCommandBuffer>> pools;
+  std::unordered_map<VkQueue, uint32_t> queueFamilies;
+  std::unordered_map<uint32_t, VkCommandPool> layerPools;  // per queue family, for the selector builds
+  Selector selector;
+
+  CmdState* cmd(VkCommandBuffer cb);  // null when the command buffer is not known
+  // Finds the buffer holding [address, address + size): false when no tracked buffer does.
+  bool resolveAddress(VkDeviceAddress address, VkDeviceSize size, VkBuffer& buffer, VkDeviceSize& offset) const;
+};
+
+InstanceData* instanceOf(const void* dispatchable);
+DeviceData* deviceOf(const void* dispatchable);
+void registerInstance(VkInstance, std::unique_ptr<InstanceData>);
+void unregisterInstance(VkInstance);
+void registerDevice(VkDevice, std::unique_ptr<DeviceData>);
+void unregisterDevice(VkDevice);
+
+void layerMessage(const std::string& message);  // "VK_LAYER_SER_emulation: <message>" on stderr
+std::string hex(uint64_t value);                  // "0x..."
+
+}  // namespace serlayer::rt

@@ -1,0 +1,115 @@
+// At vkQueueSubmit(2): the selector is built if a submitted dispatch needs a bigger one, and each
+// dispatch's DispatchInfo gets its AS entries from the descriptor sets' contents now, the TLAS list and
+// the selector (host-coherent memory: visible to the device at the submit).
+#include "runtime/intercepts.h"
+#include "runtime/state.h"
+
+namespace serlayer::rt {
+
+VkResult ensureSelector(DeviceData& dev, VkQueue queue);  // selector.cpp
+
+namespace {
+
+void putAddress(uint32_t* w, VkDeviceAddress a) {
+  w[0] = static_cast<uint32_t>(a);
+  w[1] = static_cast<uint32_t>(a >> 32);
+}
+
+void fillEntry(const DeviceData& dev, uint32_t* entry, VkAccelerationStructureKHR as) {
+  for (uint32_t i = 0; i < kAsEntryWords; ++i) entry[i] = 0;
+  auto it = dev.accels.find(as);
+  if (it == dev.accels.end()) return;
+  putAddress(entry, it->second.address);
+  if (it->second.instances) putAddress(entry + 2, it->second.instances->address);
+  entry[4] = it->second.instanceCount;
+}
+
+const SetContents* contentsOf(const DeviceData& dev, const DispatchRecord& rec, uint32_t set) {
+  if (auto p = rec.pushed.find(set); p != rec.pushed.end()) return p->second.get();
+  if (set >= rec.sets.size()) return nullptr;
+  auto s = dev.sets.find(rec.sets[set]);
+  return s == dev.sets.end() ? nullptr : s->second.get();
+}
+
+void completeDispatch(const DeviceData& dev, const DispatchRecord& rec) {
+  uint32_t* w = rec.info;
+  for (const PipelineInfo::AsBinding& b : rec.asBindings) {
+    const SetContents* set = contentsOf(dev, rec, b.set);
+    for (uint32_t k = 0; k < b.count && b.firstEntry + k < rec.capacityEntries; ++k)
+      fillEntry(dev, w + kDispatchHeaderWords + kAsEntryWords * (b.firstEntry + k),
+                set ? set->get(b.binding, k) : VK_NULL_HANDLE);
+  }
+  if (rec.needsTlasList) {
+    uint32_t e = rec.descriptorEntries, listed = 0, live = 0;
+    for (const auto& [h, a] : dev.accels) {
+      if (a.type != VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR) continue;
+      ++live;
+      if (e >= rec.capacityEntries) continue;
+      fillEntry(dev, w + kDispatchHeaderWords + kAsEntryWords * e++, h);
+      ++listed;
+    }
+    if (listed < live)
+      layerMessage("the TLAS list of a dispatch holds " + std::to_string(listed) + " of " + std::to_string(live) +
+                   " live TLASes (more were created after it was recorded); address lookups may miss");
+    w[16] = listed;
+  }
+  if (rec.needsSelector && !dev.selector.built.empty()) {
+    putAddress(w + 4, dev.selector.built.back().address);
+    w[6] = dev.selector.built.back().records;
+  }
+}
+
+void collect(DeviceData& dev, VkCommandBuffer cb, std::vector<CmdState*>& out, int depth = 0) {
+  CmdState* c = dev.cmd(cb);
+  if (!c || depth > 1) return;  // secondaries cannot nest further than one level without nestedCommandBuffer
+  out.push_back(c);
+  for (VkCommandBuffer s : c->secondaries) collect(dev, s, out, depth + 1);
+}
+
+VkResult prepareSubmit(DeviceData& dev, VkQueue queue, const std::vector<VkCommandBuffer>& cbs) {
+  std::lock_guard lock(dev.mu);
+  std::vector<CmdState*> states;
+  for (VkCommandBuffer cb : cbs) collect(dev, cb, states);
+  bool selector = false, any = false;
+  for (CmdState* c : states)
+    for (const DispatchRecord& d : c->dispatches) {
+      any = true;
+      selector |= d.needsSelector;
+    }
+  if (!any) return VK_SUCCESS;
+  if (selector)
+    if (VkResult r = ensureSelector(dev, queue); r != VK_SUCCESS) return r;
+  for (CmdState* c : states)
+    for (const DispatchRecord& d : c->dispatches) completeDispatch(dev, d);
+  return VK_SUCCESS;
+}
+
+VkResult submit2(VkQueue queue, uint32_t n, const VkSubmitInfo2* submits, VkFence fence, bool khr) {
+  DeviceData* dev = deviceOf(queue);
+  std::vector<VkCommandBuffer> cbs;
+  for (uint32_t i = 0; i < n; ++i)
+    for (uint32_t k = 0; k < submits[i].commandBufferInfoCount; ++k)
+      cbs.push_back(submits[i].pCommandBufferInfos[k].commandBuffer);
+  if (VkResult r = prepareSubmit(*dev, queue, cbs); r != VK_SUCCESS) return r;
+  return (khr ? dev->vt.QueueSubmit2KHR : dev->vt.QueueSubmit2)(queue, n, submits, fence);
+}
+
+}  // namespace
+
+VKAPI_ATTR VkResult VKAPI_CALL QueueSubmit(VkQueue queue, uint32_t n, const VkSubmitInfo* submits, VkFence fence) {
+  DeviceData* dev = deviceOf(queue);
+  std::vector<VkCommandBuffer> cbs;
+  for (uint32_t i = 0; i < n; ++i)
+    cbs.insert(cbs.end(), submits[i].pCommandBuffers, submits[i].pCommandBuffers + submits[i].commandBufferCount);
+  if (VkResult r = prepareSubmit(*dev, queue, cbs); r != VK_SUCCESS) return r;
+  return dev->vt.QueueSubmit(queue, n, submits, fence);
+}
+
+VKAPI_ATTR VkResult VKAPI_CALL QueueSubmit2(VkQueue q, uint32_t n, const VkSubmitInfo2* s, VkFence f) {
+  return submit2(q, n, s, f, false);
+}
+VKAPI_ATTR VkResult VKAPI_CALL QueueSubmit2KHR(VkQueue q, uint32_t n, const VkSubmitInfo2* s, VkFence f) {
+  return submit2(q, n, s, f, true);
+}
+
+}  // namespace serlayer::rt

@@ -1,0 +1,53 @@
+// Test-only entry points, reachable through vkGetDeviceProcAddr only when VK_SER_EMULATION_TEST_HOOKS=1,
+// so the normal path never exposes them.
+#include <cstdlib>
+#include <cstring>
+
+#include "runtime/intercepts.h"
+#include "runtime/state.h"
+
+namespace serlayer::rt {
+
+namespace {
+
+// Copies the layer's instance copy of a TLAS: *count in/out like the Vulkan enumerations.
+VKAPI_ATTR VkResult VKAPI_CALL TestGetInstanceCopy(VkDevice device, VkAccelerationStructureKHR as, uint32_t* count,
+                                                   VkAccelerationStructureInstanceKHR* out) {
+  DeviceData* dev = deviceOf(device);
+  std::lock_guard lock(dev->mu);
+  auto it = dev->accels.find(as);
+  if (it == dev->accels.end()) return VK_ERROR_UNKNOWN;
+  const AccelInfo& a = it->second;
+  if (!out) { *count = a.instanceCount; return VK_SUCCESS; }
+  const uint32_t n = std::min(*count, a.instanceCount);
+  if (n && a.instances) {
+    const LayerBuffer& b = *a.instances;
+    if (!(dev->memProps.memoryTypes[b.memoryType].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT))
+      return VK_ERROR_FEATURE_NOT_PRESENT;  // fine for lavapipe, where every memory type is host-visible
+    void* p = b.mapped;
+    if (!p) dev->vt.MapMemory(device, b.memory, 0, VK_WHOLE_SIZE, 0, &p);
+    // Not necessarily coherent: make the device's writes visible to the host first.
+    VkMappedMemoryRange range{VK_STRUCTURE_TYPE_MAPPED_MEMORY_RANGE, nullptr, b.memory, 0, VK_WHOLE_SIZE};
+    if (!(dev->memProps.memoryTypes[b.memoryType].propertyFlags & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT))
+      dev->vt.InvalidateMappedMemoryRanges(device, 1, &range);
+    std::memcpy(out, p, size_t(n) * kInstanceBytes);
+    if (!b.mapped) dev->vt.UnmapMemory(device, b.memory);
+  }
+  *count = n;
+  return n < a.instanceCount ? VK_INCOMPLETE : VK_SUCCESS;
+}
+
+}  // namespace
+
+PFN_vkVoidFunction testHook(const char* name) {
+  static const bool enabled = [] {
+    const char* v = std::getenv("VK_SER_EMULATION_TEST_HOOKS");
+    return v && std::strcmp(v, "1") == 0;
+  }();
+  if (!enabled) return nullptr;
+  if (std::strcmp(name, "vkSerEmulationTestGetInstanceCopy") == 0)
+    return reinterpret_cast<PFN_vkVoidFunction>(&TestGetInstanceCopy);
+  return nullptr;
+}
+
+}  // namespace serlayer::rt

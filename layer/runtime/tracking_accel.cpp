@@ -1,0 +1,206 @@
+// Acceleration structures: addresses, and the layer's copy of each TLAS's instances (the shaders read the
+// instance SBT offset and transforms from it; the application may free its instance buffer after the
+// build, so the copy is taken when the build executes, in the application's command buffer).
+#include <cstring>
+
+#include "runtime/intercepts.h"
+#include "runtime/state.h"
+
+namespace serlayer::rt {
+
+namespace {
+
+// Makes sure the TLAS's copy can hold count instances, in host-visible memory for host builds.
+LayerBuffer* ensureCopy(DeviceData& dev, AccelInfo& a, uint32_t count, bool host) {
+  const VkDeviceSize need = std::max<VkDeviceSize>(count, 1) * kInstanceBytes;
+  if (a.instances && a.instances->size >= need && (!host || a.instances->mapped)) return a.instances.get();
+  if (a.instances) a.retired.push_back(a.instances);  // a pending command may still read it
+  auto b = std::make_shared<LayerBuffer>();
+  VkDeviceSize size = std::max<VkDeviceSize>(need, 64 * kInstanceBytes);
+  if (!createLayerBuffer(dev, size, kLayerBufferUsage, host, *b)) return nullptr;
+  a.instances = b;
+  return b.get();
+}
+
+const VkAccelerationStructureGeometryKHR& geometry(const VkAccelerationStructureBuildGeometryInfoKHR& info) {
+  return info.pGeometries ? info.pGeometries[0] : *info.ppGeometries[0];
+}
+
+// Before: everything earlier (writes of the instance data, earlier traces reading the old copy) against
+// the copy. After: the copy against the ray tracing shaders that read it.
+void copyBarrier(DeviceData& dev, VkCommandBuffer cb, bool before) {
+  VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  mb.srcAccessMask = before ? VK_ACCESS_MEMORY_WRITE_BIT : VK_ACCESS_TRANSFER_WRITE_BIT;
+  mb.dstAccessMask = before ? VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT : VK_ACCESS_SHADER_READ_BIT;
+  dev.vt.CmdPipelineBarrier(cb, before ? VK_PIPELINE_STAGE_ALL_COMMANDS_BIT : VK_PIPELINE_STAGE_TRANSFER_BIT,
+                            before ? VK_PIPELINE_STAGE_TRANSFER_BIT : VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR,
+                            0, 1, &mb, 0, nullptr, 0, nullptr);
+}
+
+struct PendingCopy { VkBuffer src; VkBuffer dst; VkBufferCopy region; };
+
+void emitCopies(DeviceData& dev, VkCommandBuffer cb, const std::vector<PendingCopy>& copies) {
+  if (copies.empty()) return;
+  copyBarrier(dev, cb, true);
+  for (const PendingCopy& c : copies) dev.vt.CmdCopyBuffer(cb, c.src, c.dst, 1, &c.region);
+  copyBarrier(dev, cb, false);
+}
+
+}  // namespace
+
+VKAPI_ATTR VkResult VKAPI_CALL CreateAccelerationStructureKHR(VkDevice device,
+                                                              const VkAccelerationStructureCreateInfoKHR* ci,
+                                                              const VkAllocationCallbacks* alloc,
+                                                              VkAccelerationStructureKHR* out) {
+  DeviceData* dev = deviceOf(device);
+  VkResult r = dev->vt.CreateAccelerationStructureKHR(device, ci, alloc, out);
+  if (r != VK_SUCCESS) return r;
+  AccelInfo info;
+  info.type = ci->type;
+  VkAccelerationStructureDeviceAddressInfoKHR ai{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_DEVICE_ADDRESS_INFO_KHR};
+  ai.accelerationStructure = *out;
+  // VUID-vkCreateAccelerationStructureKHR-buffer-03614 has the buffer bound already, so the address exists.
+  info.address = dev->vt.GetAccelerationStructureDeviceAddressKHR(device, &ai);
+  std::lock_guard lock(dev->mu);
+  dev->accels[*out] = std::move(info);
+  return VK_SUCCESS;
+}
+
+VKAPI_ATTR void VKAPI_CALL DestroyAccelerationStructureKHR(VkDevice device, VkAccelerationStructureKHR as,
+                                                           const VkAllocationCallbacks* alloc) {
+  DeviceData* dev = deviceOf(device);
+  {
+    std::lock_guard lock(dev->mu);
+    auto it = dev->accels.find(as);
+    if (it != dev->accels.end()) {
+      // The application guarantees no pending use of the AS, and so of its copies.
+      if (it->second.instances) destroyLayerBuffer(*dev, *it->second.instances);
+      for (auto& b : it->second.retired) destroyLayerBuffer(*dev, *b);
+      dev->accels.erase(it);
+    }
+  }
+  dev->vt.DestroyAccelerationStructureKHR(device, as, alloc);
+}
+
+VKAPI_ATTR void VKAPI_CALL CmdBuildAccelerationStructuresKHR(
+    VkCommandBuffer cb, uint32_t n, const VkAccelerationStructureBuildGeometryInfoKHR* infos,
+    const VkAccelerationStructureBuildRangeInfoKHR* const* ranges) {
+  DeviceData* dev = deviceOf(cb);
+  {
+    std::lock_guard lock(dev->mu);
+    CmdState* cmd = dev->cmd(cb);
+    std::vector<PendingCopy> copies;
+    for (uint32_t i = 0; i < n && cmd; ++i) {
+      const VkAccelerationStructureBuildGeometryInfoKHR& info = infos[i];
+      if (info.type != VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR || info.geometryCount == 0) continue;
+      AccelInfo& a = dev->accels[info.dstAccelerationStructure];
+      a.type = VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR;
+      const VkAccelerationStructureGeometryInstancesDataKHR& inst = geometry(info).geometry.instances;
+      const uint32_t count = ranges[i][0].primitiveCount;
+      a.instanceCount = count;
+      if (count == 0) continue;
+      if (inst.arrayOfPointers) {
+        cmd->fail("a top-level build with arrayOfPointers instance data is not supported");
+        continue;
+      }
+      const VkDeviceAddress src = inst.data.deviceAddress + ranges[i][0].primitiveOffset;
+      const VkDeviceSize bytes = VkDeviceSize(count) * kInstanceBytes;
+      VkBuffer srcBuffer;
+      VkDeviceSize srcOffset;
+      if (!dev->resolveAddress(src, bytes, srcBuffer, srcOffset)) {
+        cmd->fail("top-level build instance data at " + hex(src) + " is not inside a buffer the layer tracks");
+        continue;
+      }
+      LayerBuffer* dst = ensureCopy(*dev, a, count, false);
+      if (!dst) { cmd->fail("allocating the instance copy failed"); continue; }
+      copies.push_back({srcBuffer, dst->buffer, {srcOffset, 0, bytes}});
+    }
+    emitCopies(*dev, cb, copies);
+  }
+  dev->vt.CmdBuildAccelerationStructuresKHR(cb, n, infos, ranges);
+}
+
+VKAPI_ATTR void VKAPI_CALL CmdBuildAccelerationStructuresIndirectKHR(
+    VkCommandBuffer cb, uint32_t n, const VkAccelerationStructureBuildGeometryInfoKHR* infos,
+    const VkDeviceAddress* addrs, const uint32_t* strides, const uint32_t* const* maxCounts) {
+  DeviceData* dev = deviceOf(cb);
+  {
+    std::lock_guard lock(dev->mu);
+    for (uint32_t i = 0; i < n; ++i)
+      if (infos[i].type == VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR)
+        if (CmdState* cmd = dev->cmd(cb))
+          cmd->fail("indirect top-level builds are not supported (the instance count is on the device)");
+  }
+  dev->vt.CmdBuildAccelerationStructuresIndirectKHR(cb, n, infos, addrs, strides, maxCounts);
+}
+
+VKAPI_ATTR VkResult VKAPI_CALL BuildAccelerationStructuresKHR(
+    VkDevice device, VkDeferredOperationKHR deferred, uint32_t n, const VkAccelerationStructureBuildGeometryInfoKHR* infos,
+    const VkAccelerationStructureBuildRangeInfoKHR* const* ranges) {
+  DeviceData* dev = deviceOf(device);
+  {
+    std::lock_guard lock(dev->mu);
+    for (uint32_t i = 0; i < n; ++i) {
+      const VkAccelerationStructureBuildGeometryInfoKHR& info = infos[i];
+      if (info.type != VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR || info.geometryCount == 0) continue;
+      AccelInfo& a = dev->accels[info.dstAccelerationStructure];
+      a.type = VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR;
+      const VkAccelerationStructureGeometryInstancesDataKHR& inst = geometry(info).geometry.instances;
+      const uint32_t count = ranges[i][0].primitiveCount;
+      a.instanceCount = count;
+      if (count == 0) continue;
+      LayerBuffer* dst = ensureCopy(*dev, a, count, true);
+      if (!dst) { layerMessage("allocating a host instance copy failed"); return VK_ERROR_OUT_OF_HOST_MEMORY; }
+      const char* base = static_cast<const char*>(inst.data.hostAddress) + ranges[i][0].primitiveOffset;
+      for (uint32_t k = 0; k < count; ++k) {
+        const void* src = inst.arrayOfPointers ? reinterpret_cast<const void* const*>(base)[k] : base + k * kInstanceBytes;
+        std::memcpy(static_cast<char*>(dst->mapped) + k * kInstanceBytes, src, kInstanceBytes);
+      }
+    }
+  }
+  return dev->vt.BuildAccelerationStructuresKHR(device, deferred, n, infos, ranges);
+}
+
+VKAPI_ATTR void VKAPI_CALL CmdCopyAccelerationStructureKHR(VkCommandBuffer cb,
+                                                           const VkCopyAccelerationStructureInfoKHR* info) {
+  DeviceData* dev = deviceOf(cb);
+  {
+    std::lock_guard lock(dev->mu);
+    auto src = dev->accels.find(info->src);
+    CmdState* cmd = dev->cmd(cb);
+    if (cmd && src != dev->accels.end() && src->second.type == VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR) {
+      AccelInfo& d = dev->accels[info->dst];
+      d.type = VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR;
+      d.instanceCount = src->second.instanceCount;
+      if (src->second.instances && d.instanceCount) {
+        LayerBuffer* dst = ensureCopy(*dev, d, d.instanceCount, false);
+        if (!dst) cmd->fail("allocating the instance copy failed");
+        else emitCopies(*dev, cb, {{src->second.instances->buffer, dst->buffer,
+                                    {0, 0, VkDeviceSize(d.instanceCount) * kInstanceBytes}}});
+      }
+    }
+  }
+  dev->vt.CmdCopyAccelerationStructureKHR(cb, info);
+}
+
+VKAPI_ATTR VkResult VKAPI_CALL CopyAccelerationStructureKHR(VkDevice device, VkDeferredOperationKHR deferred,
+                                                            const VkCopyAccelerationStructureInfoKHR* info) {
+  DeviceData* dev = deviceOf(device);
+  {
+    std::lock_guard lock(dev->mu);
+    auto src = dev->accels.find(info->src);
+    if (src != dev->accels.end() && src->second.type == VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR) {
+      AccelInfo& d = dev->accels[info->dst];
+      d.type = VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR;
+      d.instanceCount = src->second.instanceCount;
+      // A host copy follows host builds, whose copies are host-visible.
+      if (src->second.instances && src->second.instances->mapped && d.instanceCount) {
+        if (LayerBuffer* dst = ensureCopy(*dev, d, d.instanceCount, true))
+          std::memcpy(dst->mapped, src->second.instances->mapped, size_t(d.instanceCount) * kInstanceBytes);
+      }
+    }
+  }
+  return dev->vt.CopyAccelerationStructureKHR(device, deferred, info);
+}
+
+}  // namespace serlayer::rt
