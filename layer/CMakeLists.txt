@@ -15,9 +15,15 @@ target_include_directories(ser_spirv_ir PUBLIC ${PROJECT_SOURCE_DIR})
 set_target_properties(ser_spirv_ir PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 
+add_library(ser_lower STATIC
+  lower/lower.cpp lower/context.cpp lower/serialize.cpp lower/memory.cpp lower/as_trace.cpp
+  lower/raygen_ops.cpp lower/helpers.cpp lower/prologues.cpp lower/capture.cpp)
+target_link_libraries(ser_lower PUBLIC ser_spirv_ir Vulkan::Headers)
+set_target_properties(ser_lower PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 if(TARGET ser_framework)
-  add_executable(layer_lower_tests tests/spirv_ir_test.cpp)
-  target_link_libraries(layer_lower_tests PRIVATE ser_spirv_ir ser_framework SPIRV-Tools-static GTest::gtest_main)
+  add_executable(layer_lower_tests tests/spirv_ir_test.cpp tests/lower_probe_test.cpp)
+  target_link_libraries(layer_lower_tests PRIVATE ser_lower ser_framework SPIRV-Tools-static GTest::gtest_main)
   gtest_discover_tests(layer_lower_tests TEST_PREFIX layer/ DISCOVERY_TIMEOUT 60)
 endif()
 # ==== END spirv/lower targets ====
@@ -59,3 +65,14 @@ if(SER_LAYER_RUNTIME_TESTS)
     "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json;VK_ADD_LAYER_PATH=${CMAKE_CURRENT_BINARY_DIR};VK_SER_EMULATION_TEST_HOOKS=1")
 endif()
 # ==== END runtime targets ====
+
+# ==== BEGIN end-to-end programs (layer/tests/e2e: lavapipe through the layer, validation above it) ====
+if(TARGET ser_framework)
+  add_executable(layer_e2e_tests tests/e2e/e2e_test.cpp tests/e2e/e2e_device.cpp)
+  target_link_libraries(layer_e2e_tests PRIVATE ser_framework GTest::gtest_main)
+  target_compile_definitions(layer_e2e_tests PRIVATE SER_E2E_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests/e2e/shaders")
+  add_dependencies(layer_e2e_tests VkLayer_ser_emulation)
+  gtest_discover_tests(layer_e2e_tests TEST_PREFIX "layer/e2e/" DISCOVERY_MODE PRE_TEST
+    PROPERTIES ENVIRONMENT "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json;VK_ADD_LAYER_PATH=${CMAKE_CURRENT_BINARY_DIR}")
+endif()
+# ==== END end-to-end programs ====

@@ -1,0 +1,4 @@
+#include "layer/lower/context.h"
+namespace serlayer {
+std::vector<uint32_t> captureClosestHit(const LoweringOptions&) { return {}; }
+}

@@ -1,0 +1,128 @@
+// What every lowering step of one module shares: the builder, the HitObjectValue struct, access to the
+// push constant, the dispatch info and the side buffer, and the helper functions made so far.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "layer/lower/lower.h"
+#include "layer/spirv/builder.h"
+
+namespace serlayer::lower {
+
+using spirv::Builder;
+using spirv::Emitter;
+using spirv::FunctionBuilder;
+using spirv::Instruction;
+using spirv::Module;
+
+[[noreturn]] void fail(const std::string& opcodeName, const std::string& why);
+
+// Member indices of the struct that replaces the hit-object type (DESIGN.md word order).
+enum Member : uint32_t {
+  kMKind, kMFlags, kMCull, kMSbt, kMTMin, kMTMax, kMHitKind, kMCustomIndex, kMInstanceId, kMGeometry,
+  kMPrimitive, kMReserved, kMWorldOrigin, kMWorldDir, kMObjectOrigin, kMObjectDir, kMObjectToWorld,
+  kMWorldToObject, kMAttributes, kMPositions, kMReserved2, kMemberCount
+};
+
+// Where an acceleration-structure operand comes from (as_trace.cpp).
+struct AsSource {
+  bool address = false;
+  uint32_t set = 0, binding = 0, count = 1;  // descriptor
+  uint32_t indexId = 0;                      // array element (0: none)
+  uint32_t addressId = 0;                    // the OpConvertUToAccelerationStructureKHR operand
+};
+
+// The pipeline-wide plan of DispatchInfo AS entries.
+struct AsPlan {
+  std::vector<AsBinding> bindings;
+  bool needsList = false;
+  uint32_t entries() const;
+  const AsBinding* find(uint32_t set, uint32_t binding) const;
+};
+
+struct SlotAccess {
+  uint32_t info, side, slot, base;  // dispatch info pointer, side buffer pointer, slot index, slot word index
+};
+
+class Ctx {
+ public:
+  Ctx(Module& m, const LoweringOptions& o, VkShaderStageFlagBits stage, const AsPlan& plan);
+
+  Module& m;
+  Builder b;
+  const LoweringOptions& opt;
+  VkShaderStageFlagBits stage;
+  const AsPlan& plan;
+  uint32_t entryFunction = 0;
+
+  // The HitObjectValue struct (the redefined OpTypeHitObject*, or a fresh struct).
+  uint32_t ho();
+  uint32_t memberType(uint32_t member);
+  void redefineHitObjectType();
+
+  // Common types.
+  uint32_t u32() { return b.tU32(); }
+  uint32_t f32() { return b.tF32(); }
+  uint32_t vec3() { return b.tVec(b.tF32(), 3); }
+  uint32_t uvec2() { return b.tVec(b.tU32(), 2); }
+  uint32_t mat43() { return b.tMat(vec3(), 4); }
+  uint32_t attrArray() { return memberType(kMAttributes); }
+  uint32_t cu(uint32_t v) { return b.cU32(v); }
+
+  // Memory (memory.cpp): words through PhysicalStorageBuffer pointers, Aligned 4; side buffer Volatile.
+  uint32_t wordsPtrType();
+  uint32_t dispatchInfo(Emitter& e);
+  uint32_t pointerAt(Emitter& e, uint32_t lowWord, uint32_t highWord);  // uvec2 words -> words pointer
+  uint32_t loadWord(Emitter& e, uint32_t ptr, uint32_t index, bool isVolatile);
+  void storeWord(Emitter& e, uint32_t ptr, uint32_t index, uint32_t value, bool isVolatile);
+  uint32_t infoWord(Emitter& e, uint32_t info, uint32_t index) { return loadWord(e, info, cu(index), false); }
+  SlotAccess slot(Emitter& e);
+  uint32_t launchIndex(Emitter& e);
+  uint32_t builtinVariable(uint32_t builtIn, uint32_t type);  // the module's Input built-in, or a new one
+  // The instance copy's word `word` of instance `instance` of AS entry `entry` (runtime values).
+  uint32_t instanceWord(Emitter& e, uint32_t info, uint32_t entry, uint32_t instance, uint32_t word);
+
+  // Helper functions (helpers.cpp), made once per module.
+  uint32_t helper(const std::string& key, const std::function<uint32_t()>& make);
+  uint32_t fnStoreObject();
+  uint32_t fnLoadObject();
+  uint32_t fnSetMode();
+  uint32_t fnGetMode();
+  uint32_t fnBeginCapture();
+  uint32_t fnEndCapture();
+  uint32_t fnRecordHit();
+  uint32_t fnFindAs();
+  uint32_t fnRecordBufferHandle();
+  uint32_t fnExecute(uint32_t payload);
+  uint32_t fnFromQuery(uint32_t rayQueryPtrType);
+  uint32_t insert(Emitter& e, uint32_t object, uint32_t member, uint32_t value);
+  // An object value from the given members (the rest zero).
+  uint32_t makeObject(Emitter& e, const std::map<uint32_t, uint32_t>& members);
+
+  // The AS entry of an acceleration-structure operand (as_trace.cpp), emitted before the use.
+  uint32_t asEntry(Emitter& e, uint32_t asId, const std::string& opName);
+
+  // Globals this lowering added (entry-point interfaces are recomputed at the end anyway).
+  std::vector<uint32_t> newGlobals;
+
+ private:
+  uint32_t ho_ = 0, wordsPtr_ = 0, pcVar_ = 0, pcMember_ = 0;
+  std::vector<uint32_t> members_;
+  std::map<std::string, uint32_t> helpers_;
+  void pushConstant();
+};
+
+// as_trace.cpp: where an AS operand comes from (throws LoweringError naming `opName`).
+AsSource traceAs(const Module& m, const Builder& b, uint32_t asId, const std::string& opName);
+// Every AS operand of the module's trace / record-hit instructions.
+std::vector<AsSource> asSourcesOf(const Module& m, const Builder& b);
+
+// raygen_ops.cpp: replaces every hit-object instruction in the application's functions.
+void lowerHitObjectInstructions(Ctx& c);
+// prologues.cpp: closest-hit / miss / intersection prologues and built-in replacement.
+void lowerPrologue(Ctx& c, bool isCaptureShader = false);
+
+}  // namespace serlayer::lower

@@ -1,0 +1,203 @@
+// The pipeline driver: which stages use SER, the DispatchInfo AS entries, and the module-level rewrites
+// (capabilities, storage classes, addressing model, version, global order, entry-point interfaces).
+#include "layer/lower/lower.h"
+
+#include <algorithm>
+#include <set>
+
+#include <spirv/unified1/spirv.hpp11>
+
+#include "layer/lower/context.h"
+#include "layer/spirv/grammar.h"
+
+namespace serlayer {
+
+using namespace lower;
+using spv::Op;
+using SC = spv::StorageClass;
+
+namespace {
+
+bool isSerOpcode(uint32_t op) {
+  // Every SER instruction and type is named ...HitObject... or OpReorderThread... in the grammar.
+  const std::string n = spirv::opcodeName(op);
+  return n.find("HitObject") != std::string::npos || n.rfind("OpReorderThread", 0) == 0;
+}
+
+bool usesSer(const Module& m) {
+  for (const Instruction& c : m.capabilities)
+    if (c.ops[0] == uint32_t(spv::Capability::ShaderInvocationReorderEXT) ||
+        c.ops[0] == uint32_t(spv::Capability::ShaderInvocationReorderNV))
+      return true;
+  bool any = false;
+  m.forEach([&](const Instruction& i) { any = any || isSerOpcode(i.opcode); });
+  return any;
+}
+
+bool isSerStorageClass(uint32_t sc) {
+  return sc == uint32_t(SC::HitObjectAttributeEXT) || sc == uint32_t(SC::HitObjectAttributeNV);
+}
+
+// SER declarations go (DESIGN.md): capabilities, extensions, attribute storage classes, the shader-record
+// decoration. The module gets PhysicalStorageBufferAddresses and PhysicalStorageBuffer64.
+void rewriteDeclarations(Module& m) {
+  std::erase_if(m.capabilities, [](const Instruction& c) {
+    return c.ops[0] == uint32_t(spv::Capability::ShaderInvocationReorderEXT) ||
+           c.ops[0] == uint32_t(spv::Capability::ShaderInvocationReorderNV);
+  });
+  std::erase_if(m.extensions, [](const Instruction& e) {
+    const std::string n = spirv::decodeString(e.ops, 0);
+    return n == "SPV_EXT_shader_invocation_reorder" || n == "SPV_NV_shader_invocation_reorder";
+  });
+  const bool hasPsb = std::any_of(m.capabilities.begin(), m.capabilities.end(), [](const Instruction& c) {
+    return c.ops[0] == uint32_t(spv::Capability::PhysicalStorageBufferAddresses);
+  });
+  if (!hasPsb) m.capabilities.push_back({uint32_t(Op::OpCapability), {uint32_t(spv::Capability::PhysicalStorageBufferAddresses)}});
+  m.memoryModel[0].ops[0] = uint32_t(spv::AddressingModel::PhysicalStorageBuffer64);
+  // OpBitcast from a uvec2 to a pointer needs SPIR-V 1.5 (where SPV_KHR_physical_storage_buffer is core).
+  m.version = std::max(m.version, 0x10500u);
+
+  std::set<uint32_t> attributeVars;
+  for (Instruction& g : m.globals) {
+    if (g.opcode == uint32_t(Op::OpTypePointer) && isSerStorageClass(g.ops[1])) g.ops[1] = uint32_t(SC::Private);
+    if (g.opcode == uint32_t(Op::OpVariable) && isSerStorageClass(g.ops[2])) {
+      g.ops[2] = uint32_t(SC::Private);
+      attributeVars.insert(g.ops[1]);
+    }
+  }
+  std::erase_if(m.annotations, [&](const Instruction& a) {
+    if (a.opcode != uint32_t(Op::OpDecorate)) return false;
+    if (a.ops[1] == uint32_t(spv::Decoration::HitObjectShaderRecordBufferEXT) ||
+        a.ops[1] == uint32_t(spv::Decoration::HitObjectShaderRecordBufferNV))
+      return true;
+    return a.ops[1] == uint32_t(spv::Decoration::Location) && attributeVars.count(a.ops[0]);
+  });
+}
+
+// Definitions before uses (new types were appended; the hit-object struct was redefined in place). A
+// stable depth-first order; a forward-declared pointer is available from its OpTypeForwardPointer.
+void sortGlobals(Module& m) {
+  std::unordered_map<uint32_t, size_t> defAt;
+  for (size_t i = 0; i < m.globals.size(); ++i) {
+    const Instruction& g = m.globals[i];
+    if (g.opcode == uint32_t(Op::OpTypeForwardPointer)) defAt[g.ops[0]] = i;
+    else if (uint32_t r = g.resultId(); r && !defAt.count(r)) defAt[r] = i;
+  }
+  std::vector<uint8_t> state(m.globals.size(), 0);
+  std::vector<Instruction> out;
+  std::function<void(size_t)> visit = [&](size_t i) {
+    if (state[i]) return;
+    state[i] = 1;
+    const Instruction& g = m.globals[i];
+    const bool forward = g.opcode == uint32_t(Op::OpTypeForwardPointer);
+    g.forEachId(
+        [&](uint32_t id) {
+          auto it = defAt.find(id);
+          if (!forward && it != defAt.end() && it->second != i) visit(it->second);
+        },
+        false);
+    out.push_back(g);
+  };
+  for (size_t i = 0; i < m.globals.size(); ++i) visit(i);
+  m.globals = std::move(out);
+}
+
+// SPIR-V 1.4+: the interface lists every global variable the entry point's call tree uses.
+void recomputeInterfaces(Module& m) {
+  std::unordered_map<uint32_t, const spirv::Function*> fns;
+  for (const auto& f : m.functions) fns[f.id()] = &f;
+  std::set<uint32_t> globalVars;
+  for (const Instruction& g : m.globals)
+    if (g.opcode == uint32_t(Op::OpVariable) && g.ops[2] != uint32_t(SC::Function)) globalVars.insert(g.ops[1]);
+  for (Instruction& ep : m.entryPoints) {
+    std::set<uint32_t> seen, used;
+    std::vector<uint32_t> work = {ep.ops[1]};
+    while (!work.empty()) {
+      const uint32_t fid = work.back();
+      work.pop_back();
+      if (!seen.insert(fid).second || !fns.count(fid)) continue;
+      for (const auto& blk : fns[fid]->blocks)
+        for (const Instruction& i : blk.body) {
+          if (i.opcode == uint32_t(Op::OpFunctionCall)) work.push_back(i.ops[2]);
+          i.forEachId([&](uint32_t id) { if (globalVars.count(id)) used.insert(id); }, false);
+        }
+    }
+    // Keep the existing list (its order) and append what is missing.
+    size_t at = 2;
+    while (at < ep.ops.size() && (ep.ops[at] & 0xFF000000u) && (ep.ops[at] & 0xFF0000u) && (ep.ops[at] & 0xFF00u) &&
+           (ep.ops[at] & 0xFFu))
+      ++at;
+    ++at;  // the word holding the name's terminator
+    std::set<uint32_t> listed(ep.ops.begin() + at, ep.ops.end());
+    for (uint32_t v : used)
+      if (!listed.count(v)) ep.ops.push_back(v);
+  }
+}
+
+uint32_t entryFunction(const Module& m, VkShaderStageFlagBits, const std::string& name) {
+  for (const Instruction& ep : m.entryPoints)
+    if (spirv::decodeString(ep.ops, 2) == name) return ep.ops[1];
+  throw LoweringError("SER emulation: cannot lower OpEntryPoint: no entry point named \"" + name + "\"");
+}
+
+bool needsPrologue(VkShaderStageFlagBits s) {
+  return s == VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR || s == VK_SHADER_STAGE_MISS_BIT_KHR ||
+         s == VK_SHADER_STAGE_INTERSECTION_BIT_KHR;
+}
+
+}  // namespace
+
+namespace lower {
+std::vector<uint32_t> lowerModule(Module& m, VkShaderStageFlagBits stage, const std::string& entry,
+                                  const LoweringOptions& options, const AsPlan& plan, bool isCaptureShader) {
+  Ctx c(m, options, stage, plan);
+  c.entryFunction = entryFunction(m, stage, entry);
+  c.redefineHitObjectType();
+  lowerHitObjectInstructions(c);
+  if (needsPrologue(stage)) lowerPrologue(c, isCaptureShader);
+  rewriteDeclarations(m);
+  sortGlobals(m);
+  recomputeInterfaces(m);
+  return m.emit();
+}
+}  // namespace lower
+
+PipelineLowering lowerPipeline(const std::vector<StageIn>& stages, const LoweringOptions& options) {
+  PipelineLowering out;
+  std::vector<Module> modules;
+  try {
+    for (const StageIn& s : stages) modules.push_back(Module::parse(s.spirv));
+  } catch (const std::exception& e) {
+    throw LoweringError(std::string("SER emulation: cannot parse a stage's SPIR-V: ") + e.what());
+  }
+  out.usesSer = std::any_of(modules.begin(), modules.end(), usesSer);
+  if (!out.usesSer) {
+    for (const StageIn& s : stages) out.stages.push_back(s.spirv);
+    return out;
+  }
+  // DispatchInfo entries: every descriptor binding any stage traces from, in first-use order.
+  AsPlan plan;
+  for (Module& m : modules) {
+    spirv::Builder b(m);
+    for (const AsSource& s : asSourcesOf(m, b)) {
+      if (s.address) {
+        plan.needsList = true;
+      } else if (!plan.find(s.set, s.binding)) {
+        plan.bindings.push_back({s.set, s.binding, s.count, plan.entries()});
+      }
+    }
+  }
+  try {
+    for (size_t i = 0; i < stages.size(); ++i)
+      out.stages.push_back(lowerModule(modules[i], stages[i].stage, stages[i].entryPoint, options, plan, false));
+  } catch (const std::runtime_error& e) {
+    if (dynamic_cast<const LoweringError*>(&e)) throw;
+    throw LoweringError(std::string("SER emulation: ") + e.what());
+  }
+  out.asBindings = plan.bindings;
+  out.descriptorEntries = plan.entries();
+  out.needsTlasList = plan.needsList;
+  return out;
+}
+
+}  // namespace serlayer

@@ -1,0 +1,4 @@
+#include "layer/lower/context.h"
+namespace serlayer::lower {
+void lowerPrologue(Ctx&, bool) {}
+}
