@@ -37,6 +37,20 @@ VKAPI_ATTR VkResult VKAPI_CALL TestGetInstanceCopy(VkDevice device, VkAccelerati
   return n < a.instanceCount ? VK_INCOMPLETE : VK_SUCCESS;
 }
 
+// What the layer recorded for a pipeline layout: the stages pushed with the DispatchInfo address and
+// whether the application's ranges collide with it. Also reports pushOffset.
+VKAPI_ATTR VkResult VKAPI_CALL TestGetLayoutInfo(VkDevice device, VkPipelineLayout layout, uint32_t* pushOffset,
+                                                 VkShaderStageFlags* pushStages, VkBool32* conflict) {
+  DeviceData* dev = deviceOf(device);
+  std::lock_guard lock(dev->mu);
+  auto it = dev->layouts.find(layout);
+  if (it == dev->layouts.end()) return VK_ERROR_UNKNOWN;
+  *pushOffset = dev->pushOffset;
+  *pushStages = it->second.pushStages;
+  *conflict = it->second.conflict;
+  return VK_SUCCESS;
+}
+
 }  // namespace
 
 PFN_vkVoidFunction testHook(const char* name) {
@@ -47,6 +61,8 @@ PFN_vkVoidFunction testHook(const char* name) {
   if (!enabled) return nullptr;
   if (std::strcmp(name, "vkSerEmulationTestGetInstanceCopy") == 0)
     return reinterpret_cast<PFN_vkVoidFunction>(&TestGetInstanceCopy);
+  if (std::strcmp(name, "vkSerEmulationTestGetLayoutInfo") == 0)
+    return reinterpret_cast<PFN_vkVoidFunction>(&TestGetLayoutInfo);
   return nullptr;
 }
 

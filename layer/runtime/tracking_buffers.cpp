@@ -1,5 +1,7 @@
 // Application buffers by device address, so instance data given as an address can be copied with
 // vkCmdCopyBuffer (the layer must name a VkBuffer for that).
+#include <vulkan/utility/vk_safe_struct.hpp>
+
 #include "runtime/intercepts.h"
 #include "runtime/pnext.h"
 #include "runtime/state.h"
@@ -54,14 +56,26 @@ bool DeviceData::resolveAddress(VkDeviceAddress address, VkDeviceSize size, VkBu
 VKAPI_ATTR VkResult VKAPI_CALL CreateBuffer(VkDevice device, const VkBufferCreateInfo* ci,
                                             const VkAllocationCallbacks* alloc, VkBuffer* out) {
   DeviceData* dev = deviceOf(device);
-  VkResult r = dev->vt.CreateBuffer(device, ci, alloc, out);
-  if (r != VK_SUCCESS) return r;
   BufferInfo info;
   info.size = ci->size;
   info.usage = ci->usage;
   // VkBufferUsageFlags2CreateInfo (maintenance5) replaces usage when present.
-  if (auto* u2 = findInChain<VkBufferUsageFlags2CreateInfo>(ci->pNext, VK_STRUCTURE_TYPE_BUFFER_USAGE_FLAGS_2_CREATE_INFO))
-    info.usage = u2->usage;
+  auto* u2 = findInChain<VkBufferUsageFlags2CreateInfo>(ci->pNext, VK_STRUCTURE_TYPE_BUFFER_USAGE_FLAGS_2_CREATE_INFO);
+  if (u2) info.usage = u2->usage;
+  VkResult r;
+  if (info.usage & VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR) {
+    // Instance data lives in such buffers (VUID-vkCmdBuildAccelerationStructuresKHR-geometry-03673); the
+    // layer copies it with vkCmdCopyBuffer, which needs TRANSFER_SRC (VUID-vkCmdCopyBuffer-srcBuffer-00118).
+    vku::safe_VkBufferCreateInfo copy(ci);
+    copy.usage |= VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
+    if (u2)
+      const_cast<VkBufferUsageFlags2CreateInfo*>(findInChain<VkBufferUsageFlags2CreateInfo>(
+          copy.pNext, VK_STRUCTURE_TYPE_BUFFER_USAGE_FLAGS_2_CREATE_INFO))->usage |= VK_BUFFER_USAGE_2_TRANSFER_SRC_BIT;
+    r = dev->vt.CreateBuffer(device, copy.ptr(), alloc, out);
+  } else {
+    r = dev->vt.CreateBuffer(device, ci, alloc, out);
+  }
+  if (r != VK_SUCCESS) return r;
   std::lock_guard lock(dev->mu);
   dev->buffers[*out] = info;
   dev->maxBufferSize = std::max(dev->maxBufferSize, ci->size);

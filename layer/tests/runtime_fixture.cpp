@@ -1,0 +1,210 @@
+#include "runtime_fixture.h"
+
+#include <glslang/Public/ResourceLimits.h>
+#include <glslang/Public/ShaderLang.h>
+#include <glslang/SPIRV/GlslangToSpv.h>
+
+#include <cstring>
+#include <iostream>
+
+namespace serlayer::test {
+
+namespace {
+
+VKAPI_ATTR VkBool32 VKAPI_CALL onMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                         VkDebugUtilsMessageTypeFlagsEXT, const VkDebugUtilsMessengerCallbackDataEXT* d,
+                                         void*) {
+  if (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT) {
+    ++RuntimeTest::validationErrors;
+    std::cerr << "validation error: " << d->pMessage << "\n";
+  }
+  return VK_FALSE;
+}
+
+bool layerPresent(const char* name) {
+  uint32_t n = 0;
+  vkEnumerateInstanceLayerProperties(&n, nullptr);
+  std::vector<VkLayerProperties> v(n);
+  vkEnumerateInstanceLayerProperties(&n, v.data());
+  for (auto& l : v)
+    if (std::strcmp(l.layerName, name) == 0) return true;
+  return false;
+}
+
+}  // namespace
+
+void RuntimeTest::SetUp() {
+  ASSERT_EQ(volkInitialize(), VK_SUCCESS);
+  ASSERT_TRUE(layerPresent("VK_LAYER_SER_emulation")) << "VK_ADD_LAYER_PATH must name <build>/layer";
+  validation = layerPresent("VK_LAYER_KHRONOS_validation");
+  // Order in ppEnabledLayerNames: the first is closest to the application.
+  std::vector<const char*> layers = {"VK_LAYER_SER_emulation"};
+  if (validation) layers.push_back("VK_LAYER_KHRONOS_validation");
+  std::vector<const char*> exts;
+  if (validation) exts.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+  VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+  app.apiVersion = VK_API_VERSION_1_3;
+  VkInstanceCreateInfo ici{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+  ici.pApplicationInfo = &app;
+  ici.enabledLayerCount = uint32_t(layers.size());
+  ici.ppEnabledLayerNames = layers.data();
+  ici.enabledExtensionCount = uint32_t(exts.size());
+  ici.ppEnabledExtensionNames = exts.data();
+  ASSERT_EQ(vkCreateInstance(&ici, nullptr, &instance), VK_SUCCESS);
+  volkLoadInstance(instance);
+  if (validation) {
+    VkDebugUtilsMessengerCreateInfoEXT mci{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+    mci.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT;
+    mci.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT;
+    mci.pfnUserCallback = onMessage;
+    ASSERT_EQ(vkCreateDebugUtilsMessengerEXT(instance, &mci, nullptr, &messenger), VK_SUCCESS);
+  }
+  uint32_t n = 0;
+  vkEnumeratePhysicalDevices(instance, &n, nullptr);
+  ASSERT_GT(n, 0u);
+  std::vector<VkPhysicalDevice> pds(n);
+  vkEnumeratePhysicalDevices(instance, &n, pds.data());
+  physical = pds[0];
+
+  uint32_t qn = 0;
+  vkGetPhysicalDeviceQueueFamilyProperties(physical, &qn, nullptr);
+  std::vector<VkQueueFamilyProperties> qf(qn);
+  vkGetPhysicalDeviceQueueFamilyProperties(physical, &qn, qf.data());
+  for (family = 0; family < qn && !(qf[family].queueFlags & VK_QUEUE_COMPUTE_BIT); ++family) {}
+  ASSERT_LT(family, qn);
+
+  VkPhysicalDeviceRayTracingInvocationReorderFeaturesNV nv{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_INVOCATION_REORDER_FEATURES_NV};
+  nv.rayTracingInvocationReorder = VK_TRUE;
+  VkPhysicalDeviceRayTracingInvocationReorderFeaturesEXT ext{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_INVOCATION_REORDER_FEATURES_EXT, &nv};
+  ext.rayTracingInvocationReorder = VK_TRUE;
+  VkPhysicalDeviceAccelerationStructureFeaturesKHR as{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ACCELERATION_STRUCTURE_FEATURES_KHR, &ext};
+  as.accelerationStructure = VK_TRUE;
+  VkPhysicalDeviceRayTracingPipelineFeaturesKHR rt{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_PIPELINE_FEATURES_KHR, &as};
+  rt.rayTracingPipeline = VK_TRUE;
+  VkPhysicalDeviceVulkan12Features v12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES, &rt};
+  v12.bufferDeviceAddress = VK_TRUE;
+  const char* dexts[] = {VK_KHR_RAY_TRACING_PIPELINE_EXTENSION_NAME, VK_KHR_ACCELERATION_STRUCTURE_EXTENSION_NAME,
+                         VK_KHR_DEFERRED_HOST_OPERATIONS_EXTENSION_NAME,
+                         VK_EXT_RAY_TRACING_INVOCATION_REORDER_EXTENSION_NAME,
+                         VK_NV_RAY_TRACING_INVOCATION_REORDER_EXTENSION_NAME};
+  const float prio = 1.0f;
+  VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+  qci.queueFamilyIndex = family;
+  qci.queueCount = 1;
+  qci.pQueuePriorities = &prio;
+  VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &v12};
+  dci.queueCreateInfoCount = 1;
+  dci.pQueueCreateInfos = &qci;
+  dci.enabledExtensionCount = 5;
+  dci.ppEnabledExtensionNames = dexts;
+  ASSERT_EQ(vkCreateDevice(physical, &dci, nullptr, &device), VK_SUCCESS);
+  volkLoadDevice(device);
+  vkGetDeviceQueue(device, family, 0, &queue);
+  VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+  pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+  pci.queueFamilyIndex = family;
+  ASSERT_EQ(vkCreateCommandPool(device, &pci, nullptr, &pool), VK_SUCCESS);
+  rtProps = {VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_PIPELINE_PROPERTIES_KHR};
+  VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &rtProps};
+  vkGetPhysicalDeviceProperties2(physical, &p2);
+  validationErrors = 0;
+}
+
+void RuntimeTest::TearDown() {
+  if (device) {
+    vkDeviceWaitIdle(device);
+    vkDestroyCommandPool(device, pool, nullptr);
+    vkDestroyDevice(device, nullptr);
+  }
+  if (messenger) vkDestroyDebugUtilsMessengerEXT(instance, messenger, nullptr);
+  if (instance) vkDestroyInstance(instance, nullptr);
+  // Every command the layer emits is seen by the validation layer below it.
+  EXPECT_EQ(validationErrors, 0u) << "validation errors (see stderr)";
+  if (!validation) std::cerr << "note: VK_LAYER_KHRONOS_validation not found; validation not checked\n";
+}
+
+HostBuffer RuntimeTest::createBuffer(VkDeviceSize size, VkBufferUsageFlags usage) {
+  HostBuffer b;
+  b.size = size;
+  VkBufferCreateInfo bci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+  bci.size = size;
+  bci.usage = usage | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT;
+  EXPECT_EQ(vkCreateBuffer(device, &bci, nullptr, &b.buffer), VK_SUCCESS);
+  VkMemoryRequirements req;
+  vkGetBufferMemoryRequirements(device, b.buffer, &req);
+  VkPhysicalDeviceMemoryProperties mp;
+  vkGetPhysicalDeviceMemoryProperties(physical, &mp);
+  uint32_t type = 0;
+  const VkMemoryPropertyFlags want = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+  while (type < mp.memoryTypeCount && (!(req.memoryTypeBits & (1u << type)) || (mp.memoryTypes[type].propertyFlags & want) != want)) ++type;
+  VkMemoryAllocateFlagsInfo flags{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_FLAGS_INFO};
+  flags.flags = VK_MEMORY_ALLOCATE_DEVICE_ADDRESS_BIT;
+  VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO, &flags};
+  mai.allocationSize = req.size;
+  mai.memoryTypeIndex = type;
+  EXPECT_EQ(vkAllocateMemory(device, &mai, nullptr, &b.memory), VK_SUCCESS);
+  vkBindBufferMemory(device, b.buffer, b.memory, 0);
+  vkMapMemory(device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped);
+  VkBufferDeviceAddressInfo ai{VK_STRUCTURE_TYPE_BUFFER_DEVICE_ADDRESS_INFO};
+  ai.buffer = b.buffer;
+  b.address = vkGetBufferDeviceAddress(device, &ai);
+  return b;
+}
+
+void RuntimeTest::destroy(HostBuffer& b) {
+  vkDestroyBuffer(device, b.buffer, nullptr);
+  vkFreeMemory(device, b.memory, nullptr);
+  b = {};
+}
+
+void RuntimeTest::submitAndWait(const std::function<void(VkCommandBuffer)>& fn) {
+  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  ai.commandPool = pool;
+  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  ai.commandBufferCount = 1;
+  VkCommandBuffer cb;
+  ASSERT_EQ(vkAllocateCommandBuffers(device, &ai, &cb), VK_SUCCESS);
+  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  vkBeginCommandBuffer(cb, &bi);
+  fn(cb);
+  ASSERT_EQ(vkEndCommandBuffer(cb), VK_SUCCESS);
+  VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  si.commandBufferCount = 1;
+  si.pCommandBuffers = &cb;
+  ASSERT_EQ(vkQueueSubmit(queue, 1, &si, VK_NULL_HANDLE), VK_SUCCESS);
+  ASSERT_EQ(vkQueueWaitIdle(queue), VK_SUCCESS);
+  vkFreeCommandBuffers(device, pool, 1, &cb);
+}
+
+std::vector<uint32_t> RuntimeTest::compile(const std::string& glsl, VkShaderStageFlagBits stage) {
+  static const bool init = glslang::InitializeProcess();
+  (void)init;
+  const EShLanguage lang = stage == VK_SHADER_STAGE_RAYGEN_BIT_KHR        ? EShLangRayGen
+                           : stage == VK_SHADER_STAGE_MISS_BIT_KHR        ? EShLangMiss
+                           : stage == VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR ? EShLangClosestHit
+                                                                          : EShLangAnyHit;
+  glslang::TShader shader(lang);
+  const char* src = glsl.c_str();
+  shader.setStrings(&src, 1);
+  shader.setEnvInput(glslang::EShSourceGlsl, lang, glslang::EShClientVulkan, 100);
+  shader.setEnvClient(glslang::EShClientVulkan, glslang::EShTargetVulkan_1_3);
+  shader.setEnvTarget(glslang::EShTargetSpv, glslang::EShTargetSpv_1_6);
+  if (!shader.parse(GetDefaultResources(), 460, false, EShMsgDefault)) {
+    ADD_FAILURE() << shader.getInfoLog();
+    return {};
+  }
+  glslang::TProgram program;
+  program.addShader(&shader);
+  if (!program.link(EShMsgDefault)) {
+    ADD_FAILURE() << program.getInfoLog();
+    return {};
+  }
+  std::vector<uint32_t> spirv;
+  glslang::GlslangToSpv(*program.getIntermediate(lang), spirv);
+  return spirv;
+}
+
+}  // namespace serlayer::test

@@ -1,0 +1,123 @@
+// Test that a top-level build through the layer leaves the layer a copy of the instances that outlives
+// the application's instance buffer (which the application frees right after the build).
+#include <cstring>
+
+#include "runtime_fixture.h"
+
+namespace serlayer::test {
+namespace {
+
+using GetInstanceCopy = VkResult(VKAPI_PTR*)(VkDevice, VkAccelerationStructureKHR, uint32_t*,
+                                             VkAccelerationStructureInstanceKHR*);
+
+class RuntimeTlas : public RuntimeTest {
+ protected:
+  struct Accel { HostBuffer storage; VkAccelerationStructureKHR as = VK_NULL_HANDLE; VkDeviceAddress address = 0; };
+
+  // Sizes, creates and records the build of one AS; scratch is freed by the caller after the submit.
+  Accel build(VkCommandBuffer cb, const VkAccelerationStructureGeometryKHR& geometry, VkAccelerationStructureTypeKHR type,
+              uint32_t count, uint32_t primitiveOffset, HostBuffer& scratch) {
+    VkAccelerationStructureBuildGeometryInfoKHR info{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_GEOMETRY_INFO_KHR};
+    info.type = type;
+    info.mode = VK_BUILD_ACCELERATION_STRUCTURE_MODE_BUILD_KHR;
+    info.geometryCount = 1;
+    info.pGeometries = &geometry;
+    VkAccelerationStructureBuildSizesInfoKHR sizes{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_SIZES_INFO_KHR};
+    vkGetAccelerationStructureBuildSizesKHR(device, VK_ACCELERATION_STRUCTURE_BUILD_TYPE_DEVICE_KHR, &info, &count, &sizes);
+    Accel a;
+    a.storage = createBuffer(sizes.accelerationStructureSize, VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_STORAGE_BIT_KHR);
+    VkAccelerationStructureCreateInfoKHR ci{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_CREATE_INFO_KHR};
+    ci.buffer = a.storage.buffer;
+    ci.size = sizes.accelerationStructureSize;
+    ci.type = type;
+    EXPECT_EQ(vkCreateAccelerationStructureKHR(device, &ci, nullptr, &a.as), VK_SUCCESS);
+    VkAccelerationStructureDeviceAddressInfoKHR ai{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_DEVICE_ADDRESS_INFO_KHR};
+    ai.accelerationStructure = a.as;
+    a.address = vkGetAccelerationStructureDeviceAddressKHR(device, &ai);
+    scratch = createBuffer(sizes.buildScratchSize + 256, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    info.dstAccelerationStructure = a.as;
+    info.scratchData.deviceAddress = (scratch.address + 255) / 256 * 256;
+    VkAccelerationStructureBuildRangeInfoKHR range{count, primitiveOffset, 0, 0};
+    const VkAccelerationStructureBuildRangeInfoKHR* pRange = &range;
+    vkCmdBuildAccelerationStructuresKHR(cb, 1, &info, &pRange);
+    return a;
+  }
+
+  void destroyAccel(Accel& a) {
+    vkDestroyAccelerationStructureKHR(device, a.as, nullptr);
+    destroy(a.storage);
+  }
+};
+
+VkAccelerationStructureInstanceKHR makeInstance(uint32_t i, VkDeviceAddress blas) {
+  VkAccelerationStructureInstanceKHR v{};
+  v.transform.matrix[0][0] = v.transform.matrix[1][1] = v.transform.matrix[2][2] = 1.0f + float(i);
+  v.transform.matrix[0][3] = float(i) * 10.0f;
+  v.instanceCustomIndex = 100 + i;
+  v.mask = 0xF0 | (i & 0xF);
+  v.instanceShaderBindingTableRecordOffset = 3 * i;
+  v.flags = i % 2 ? VK_GEOMETRY_INSTANCE_FORCE_OPAQUE_BIT_KHR : 0;
+  v.accelerationStructureReference = blas;
+  return v;
+}
+
+TEST_F(RuntimeTlas, BuildLeavesInstanceCopyAfterTheInstanceBufferIsFreed) {
+  auto getCopy = hook<GetInstanceCopy>("vkSerEmulationTestGetInstanceCopy");
+  ASSERT_NE(getCopy, nullptr) << "VK_SER_EMULATION_TEST_HOOKS=1 exposes the test hooks";
+
+  const float verts[9] = {-1, -1, 0, 1, -1, 0, 0, 1, 0};
+  HostBuffer vb = createBuffer(sizeof verts, VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR);
+  std::memcpy(vb.mapped, verts, sizeof verts);
+  VkAccelerationStructureGeometryKHR tri{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
+  tri.geometryType = VK_GEOMETRY_TYPE_TRIANGLES_KHR;
+  tri.geometry.triangles = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_TRIANGLES_DATA_KHR};
+  tri.geometry.triangles.vertexFormat = VK_FORMAT_R32G32B32_SFLOAT;
+  tri.geometry.triangles.vertexData.deviceAddress = vb.address;
+  tri.geometry.triangles.vertexStride = 12;
+  tri.geometry.triangles.maxVertex = 2;
+  tri.geometry.triangles.indexType = VK_INDEX_TYPE_NONE_KHR;
+
+  // Two builds: a small one from an offset into the buffer, then one larger than the layer's first copy
+  // (64 instances), which must grow it.
+  for (const uint32_t count : {3u, 100u}) {
+    SCOPED_TRACE(count);
+    HostBuffer blasScratch, tlasScratch;
+    Accel blas, tlas;
+    std::vector<VkAccelerationStructureInstanceKHR> expected;
+    submitAndWait([&](VkCommandBuffer cb) {
+      blas = build(cb, tri, VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR, 1, 0, blasScratch);
+    });
+    // One instance before the range: primitiveOffset skips it (it must be a multiple of 16 bytes).
+    HostBuffer instances = createBuffer((count + 1) * sizeof(VkAccelerationStructureInstanceKHR),
+                                        VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR);
+    auto* inst = static_cast<VkAccelerationStructureInstanceKHR*>(instances.mapped);
+    for (uint32_t i = 0; i <= count; ++i) inst[i] = makeInstance(i, blas.address);
+    expected.assign(inst + 1, inst + 1 + count);
+    VkAccelerationStructureGeometryKHR top{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
+    top.geometryType = VK_GEOMETRY_TYPE_INSTANCES_KHR;
+    top.geometry.instances = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_INSTANCES_DATA_KHR};
+    top.geometry.instances.data.deviceAddress = instances.address;
+    submitAndWait([&](VkCommandBuffer cb) {
+      tlas = build(cb, top, VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR, count,
+                   sizeof(VkAccelerationStructureInstanceKHR), tlasScratch);
+    });
+    destroy(instances);  // what the suite does right after the build
+
+    uint32_t n = 0;
+    ASSERT_EQ(getCopy(device, tlas.as, &n, nullptr), VK_SUCCESS);
+    ASSERT_EQ(n, count);
+    std::vector<VkAccelerationStructureInstanceKHR> copy(n);
+    ASSERT_EQ(getCopy(device, tlas.as, &n, copy.data()), VK_SUCCESS);
+    for (uint32_t i = 0; i < count; ++i)
+      EXPECT_EQ(std::memcmp(&copy[i], &expected[i], sizeof copy[i]), 0) << "instance " << i;
+
+    destroyAccel(tlas);
+    destroyAccel(blas);
+    destroy(blasScratch);
+    destroy(tlasScratch);
+  }
+  destroy(vb);
+}
+
+}  // namespace
+}  // namespace serlayer::test
