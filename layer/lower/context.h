@@ -124,5 +124,8 @@ std::vector<AsSource> asSourcesOf(const Module& m, const Builder& b);
 void lowerHitObjectInstructions(Ctx& c);
 // prologues.cpp: closest-hit / miss / intersection prologues and built-in replacement.
 void lowerPrologue(Ctx& c, bool isCaptureShader = false);
+// lower.cpp: one module, fully lowered (SER instructions, prologue, declarations, globals order, interfaces).
+std::vector<uint32_t> lowerModule(Module& m, VkShaderStageFlagBits stage, const std::string& entry,
+                                  const LoweringOptions& options, const AsPlan& plan, bool isCaptureShader);
 
 }  // namespace serlayer::lower

@@ -1,4 +1,323 @@
+// Closest-hit, miss and intersection entry points (DESIGN.md "Modes"): an early-return prologue at the start
+// of the entry point, Private copies of the built-ins the hit object defines (and of the closest-hit's hit
+// attribute variable), and, in intersection shaders, the wrapped OpReportIntersectionKHR.
+#include <set>
+#include <unordered_map>
+
+#include <spirv/unified1/spirv.hpp11>
+
 #include "layer/lower/context.h"
+#include "layer/lower/serialize.h"
+
 namespace serlayer::lower {
-void lowerPrologue(Ctx&, bool) {}
+
+using spv::BuiltIn;
+using spv::Op;
+using SC = spv::StorageClass;
+
+namespace {
+
+struct BuiltinField {
+  BuiltIn builtIn;
+  uint32_t member;
+};
+// The built-ins a hit object defines (SPV_KHR_ray_tracing built-ins, read from the object when executing).
+const BuiltinField kFields[] = {
+    {BuiltIn::WorldRayOriginKHR, kMWorldOrigin},       {BuiltIn::WorldRayDirectionKHR, kMWorldDir},
+    {BuiltIn::ObjectRayOriginKHR, kMObjectOrigin},     {BuiltIn::ObjectRayDirectionKHR, kMObjectDir},
+    {BuiltIn::RayTminKHR, kMTMin},                     {BuiltIn::RayTmaxKHR, kMTMax},
+    {BuiltIn::HitTNV, kMTMax},                         {BuiltIn::InstanceCustomIndexKHR, kMCustomIndex},
+    {BuiltIn::InstanceId, kMInstanceId},               {BuiltIn::PrimitiveId, kMPrimitive},
+    {BuiltIn::RayGeometryIndexKHR, kMGeometry},        {BuiltIn::HitKindKHR, kMHitKind},
+    {BuiltIn::IncomingRayFlagsKHR, kMFlags},           {BuiltIn::ObjectToWorldKHR, kMObjectToWorld},
+    {BuiltIn::WorldToObjectKHR, kMWorldToObject},      {BuiltIn::HitTriangleVertexPositionsKHR, kMPositions},
+    {BuiltIn::CullMaskKHR, kMCull},
+};
+
+struct Copy {
+  uint32_t real, copy, member;  // member: kMemberCount for the hit attribute variable
+};
+
+const std::string kPrologue = "SER prologue";
+
+bool hasCapability(const Module& m, spv::Capability cap) {
+  for (const Instruction& c : m.capabilities)
+    if (c.ops[0] == uint32_t(cap)) return true;
+  return false;
 }
+
+void addCapability(Module& m, spv::Capability cap, const char* extension) {
+  if (hasCapability(m, cap)) return;
+  m.capabilities.push_back({uint32_t(Op::OpCapability), {uint32_t(cap)}});
+  m.extensions.push_back({uint32_t(Op::OpExtension), spirv::encodeString(extension)});
+}
+
+uint32_t findVariable(const Module& m, SC sc) {
+  for (const Instruction& g : m.globals)
+    if (g.opcode == uint32_t(Op::OpVariable) && g.ops[2] == uint32_t(sc)) return g.ops[1];
+  return 0;
+}
+
+// Every use of a replaced variable in the application's functions goes to its Private copy; access chains
+// rooted at it get Private pointer types.
+void redirectUses(Ctx& c, const std::vector<Copy>& copies, size_t appFunctions) {
+  std::unordered_map<uint32_t, uint32_t> to;
+  for (const Copy& k : copies) to[k.real] = k.copy;
+  std::set<uint32_t> privatePtrs;
+  for (const Copy& k : copies) privatePtrs.insert(k.copy);
+  for (size_t fi = 0; fi < appFunctions; ++fi)
+    for (auto& blk : c.m.functions[fi].blocks)
+      for (Instruction& i : blk.body) {
+        i.forEachId([&](uint32_t& id) { if (auto it = to.find(id); it != to.end()) id = it->second; }, false);
+        const bool chain = i.opcode == uint32_t(Op::OpAccessChain) || i.opcode == uint32_t(Op::OpInBoundsAccessChain) ||
+                           i.opcode == uint32_t(Op::OpCopyObject);
+        if (chain && privatePtrs.count(i.ops[2])) {
+          i.ops[0] = c.b.tPtr(uint32_t(SC::Private), c.b.pointee(i.ops[0]));
+          privatePtrs.insert(i.ops[1]);
+          c.b.noteResult(i);
+        }
+      }
+}
+
+struct Prologue {
+  Ctx& c;
+  Builder& b;
+  std::vector<Copy> copies;
+  uint32_t realAttributes = 0;  // the closest-hit's HitAttributeKHR variable (real)
+
+  // The object's values into the copies (mode EXECUTE).
+  void fillFromObject(Emitter& e, uint32_t obj) {
+    for (const Copy& k : copies) {
+      const uint32_t type = b.pointee(b.typeOf(k.copy));
+      if (k.member == kMemberCount) {
+        const uint32_t arr = e.extract(c.attrArray(), obj, {kMAttributes});
+        std::vector<uint32_t> words;
+        for (uint32_t i = 0; i < 8; ++i) words.push_back(e.extract(c.u32(), arr, {i}));
+        size_t pos = 0;
+        e.store(k.copy, deserialize(e, words, pos, type, kPrologue));
+      } else {
+        const uint32_t from = c.memberType(k.member);
+        e.store(k.copy, convert(e, e.extract(from, obj, {k.member}), from, type, kPrologue));
+      }
+    }
+  }
+  // The real values into the copies (mode NONE).
+  void fillFromReal(Emitter& e) {
+    for (const Copy& k : copies) e.store(k.copy, e.load(b.pointee(b.typeOf(k.real)), k.real));
+  }
+
+  uint32_t real(Emitter& e, BuiltIn bi, uint32_t member) {
+    const uint32_t type = c.memberType(member), var = c.builtinVariable(uint32_t(bi), type);
+    const uint32_t varType = b.pointee(b.typeOf(var));
+    return convert(e, e.load(varType, var), varType, type, kPrologue);
+  }
+
+  // Closest-hit, mode CAPTURE: the hit into the slot's object (SPV_KHR_ray_tracing built-ins of the hit).
+  void capture(FunctionBuilder& f) {
+    Emitter& e = f.e();
+    const uint32_t u = c.u32();
+    const uint32_t hk = real(e, BuiltIn::HitKindKHR, kMHitKind);
+    const uint32_t attrs = f.localVar(c.attrArray());
+    const uint32_t positions = f.localVar(c.memberType(kMPositions));
+    e.store(positions, b.cNull(c.memberType(kMPositions)));
+    const uint32_t tri = e.op(uint32_t(Op::OpLogicalOr), b.tBool(), {e.ieq(hk, c.cu(0xFE)), e.ieq(hk, c.cu(0xFF))});
+    f.ifThen(
+        tri,
+        [&] {
+          // Triangles: the barycentrics, which the hit attribute variable holds (Vulkan "Hit Attributes").
+          const uint32_t type = b.pointee(b.typeOf(realAttributes));
+          e.store(attrs, wordsToArray(e, serialize(e, e.load(type, realAttributes), type, kPrologue), 8,
+                                      c.attrArray(), kPrologue));
+          if (c.opt.positionFetch) {
+            addCapability(c.m, spv::Capability::RayTracingPositionFetchKHR, "SPV_KHR_ray_tracing_position_fetch");
+            e.store(positions, real(e, BuiltIn::HitTriangleVertexPositionsKHR, kMPositions));
+          }
+        },
+        [&] {
+          // Procedural: what the intersection shader reported for the committed candidate.
+          const SlotAccess s = c.slot(e);
+          std::vector<uint32_t> words;
+          for (uint32_t i = 0; i < 8; ++i)
+            words.push_back(c.loadWord(e, s.side, e.iadd(s.base, c.cu(kIsectWord + i)), true));
+          e.store(attrs, e.construct(c.attrArray(), words));
+        });
+    const uint32_t obj = c.makeObject(
+        e, {{kMKind, c.cu(kKindHit)},
+            {kMFlags, real(e, BuiltIn::IncomingRayFlagsKHR, kMFlags)},
+            {kMTMin, real(e, BuiltIn::RayTminKHR, kMTMin)},
+            {kMTMax, real(e, BuiltIn::RayTmaxKHR, kMTMax)},
+            {kMHitKind, hk},
+            {kMCustomIndex, real(e, BuiltIn::InstanceCustomIndexKHR, kMCustomIndex)},
+            {kMInstanceId, real(e, BuiltIn::InstanceId, kMInstanceId)},
+            {kMGeometry, real(e, BuiltIn::RayGeometryIndexKHR, kMGeometry)},
+            {kMPrimitive, real(e, BuiltIn::PrimitiveId, kMPrimitive)},
+            {kMWorldOrigin, real(e, BuiltIn::WorldRayOriginKHR, kMWorldOrigin)},
+            {kMWorldDir, real(e, BuiltIn::WorldRayDirectionKHR, kMWorldDir)},
+            {kMObjectOrigin, real(e, BuiltIn::ObjectRayOriginKHR, kMObjectOrigin)},
+            {kMObjectDir, real(e, BuiltIn::ObjectRayDirectionKHR, kMObjectDir)},
+            {kMObjectToWorld, real(e, BuiltIn::ObjectToWorldKHR, kMObjectToWorld)},
+            {kMWorldToObject, real(e, BuiltIn::WorldToObjectKHR, kMWorldToObject)},
+            {kMAttributes, e.load(c.attrArray(), attrs)},
+            {kMPositions, e.load(c.memberType(kMPositions), positions)}});
+    e.call(b.tVoid(), c.fnStoreObject(), {obj});
+  }
+
+  // ser_prologue() -> bool: true when the entry point must return at once.
+  uint32_t make() {
+    FunctionBuilder f(b, b.tBool(), {}, "ser_prologue");
+    Emitter& e = f.e();
+    const uint32_t result = f.localVar(b.tBool());
+    e.store(result, b.cBool(false));
+    const uint32_t mode = e.call(c.u32(), c.fnGetMode(), {});
+    const bool intersection = c.stage == VK_SHADER_STAGE_INTERSECTION_BIT_KHR;
+    const bool closestHit = c.stage == VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR;
+    if (intersection) {
+      // EXECUTE: the selector AABB is hit at t = 1 (DESIGN.md); the closest-hit reads the object's attributes.
+      f.ifThen(e.ieq(mode, c.cu(kModeExecute)), [&] {
+        e.op(uint32_t(Op::OpReportIntersectionKHR), b.tBool(), {b.cF32(1.0f), c.cu(0)});
+        e.store(result, b.cBool(true));
+      });
+    } else {
+      f.ifThen(
+          e.ieq(mode, c.cu(kModeCapture)),
+          [&] {
+            if (closestHit) capture(f);
+            e.call(b.tVoid(), c.fnSetMode(), {c.cu(kModeNone)});
+            e.store(result, b.cBool(true));
+          },
+          [&] {
+            f.ifThen(
+                e.ieq(mode, c.cu(kModeExecute)),
+                [&] {
+                  e.call(b.tVoid(), c.fnSetMode(), {c.cu(kModeNone)});
+                  fillFromObject(e, e.call(c.ho(), c.fnLoadObject(), {}));
+                },
+                [&] { fillFromReal(e); });
+          });
+    }
+    f.ret(e.load(b.tBool(), result));
+    f.finish();
+    return f.id();
+  }
+};
+
+// ser_report(t, hitKind): OpReportIntersectionKHR that keeps the slot's isectAttributes equal to the
+// committed candidate's attributes during a capture (restored when the candidate is rejected).
+uint32_t reportHelper(Ctx& c, uint32_t attributes) {
+  Builder& b = c.b;
+  FunctionBuilder f(b, b.tBool(), {c.f32(), c.u32()}, "ser_report_intersection");
+  Emitter& e = f.e();
+  const uint32_t result = f.localVar(b.tBool());
+  const uint32_t mode = e.call(c.u32(), c.fnGetMode(), {});
+  auto report = [&] { return e.op(uint32_t(Op::OpReportIntersectionKHR), b.tBool(), {f.param(0), f.param(1)}); };
+  f.ifThen(
+      e.ieq(mode, c.cu(kModeCapture)),
+      [&] {
+        const SlotAccess s = c.slot(e);
+        auto at = [&](uint32_t i) { return e.iadd(s.base, c.cu(kIsectWord + i)); };
+        std::vector<uint32_t> old;
+        for (uint32_t i = 0; i < 8; ++i) old.push_back(c.loadWord(e, s.side, at(i), true));
+        const uint32_t type = b.pointee(b.typeOf(attributes));
+        auto words = serialize(e, e.load(type, attributes), type, "OpReportIntersectionKHR");
+        if (words.size() > 8) fail("OpReportIntersectionKHR", "attribute type over 32 bytes");
+        while (words.size() < 8) words.push_back(c.cu(0));
+        for (uint32_t i = 0; i < 8; ++i) c.storeWord(e, s.side, at(i), words[i], true);
+        const uint32_t r = report();
+        e.store(result, r);
+        f.ifThen(e.op(uint32_t(Op::OpLogicalNot), b.tBool(), {r}), [&] {
+          for (uint32_t i = 0; i < 8; ++i) c.storeWord(e, s.side, at(i), old[i], true);
+        });
+      },
+      [&] { e.store(result, report()); });
+  f.ret(e.load(b.tBool(), result));
+  f.finish();
+  return f.id();
+}
+
+void wrapReports(Ctx& c, size_t appFunctions) {
+  const uint32_t attributes = findVariable(c.m, SC::HitAttributeKHR);
+  if (!attributes) return;  // nothing reported but the hit: the isectAttributes stay zero
+  uint32_t helper = 0;
+  for (size_t fi = 0; fi < appFunctions; ++fi)
+    for (size_t bi = 0; bi < c.m.functions[fi].blocks.size(); ++bi)
+      for (size_t ii = 0; ii < c.m.functions[fi].blocks[bi].body.size(); ++ii) {
+        Instruction in = c.m.functions[fi].blocks[bi].body[ii];
+        if (in.opcode != uint32_t(Op::OpReportIntersectionKHR)) continue;
+        if (!helper) helper = reportHelper(c, attributes);
+        std::vector<Instruction> out;
+        Emitter e(c.b, out);
+        const uint32_t hk = e.bitcast(c.u32(), in.ops[3]);
+        out.push_back({uint32_t(Op::OpFunctionCall), {in.ops[0], in.ops[1], helper, in.ops[2], hk}});
+        auto& body = c.m.functions[fi].blocks[bi].body;
+        body.erase(body.begin() + ii);
+        body.insert(body.begin() + ii, out.begin(), out.end());
+        ii += out.size() - 1;
+      }
+}
+
+// The entry point starts with: moved OpVariables; %r = call ser_prologue; if (%r) return; else old entry.
+void insertEarlyReturn(Ctx& c, uint32_t prologue) {
+  for (auto& fn : c.m.functions) {
+    if (fn.id() != c.entryFunction) continue;
+    spirv::Block& old = fn.blocks[0];
+    spirv::Block entry{{uint32_t(Op::OpLabel), {c.b.newId()}}, {}};
+    std::erase_if(old.body, [&](const Instruction& i) {
+      if (i.opcode != uint32_t(Op::OpVariable)) return false;
+      entry.body.push_back(i);
+      return true;
+    });
+    const uint32_t oldId = old.id(), retId = c.b.newId(), r = c.b.newId();
+    entry.body.push_back({uint32_t(Op::OpFunctionCall), {c.b.tBool(), r, prologue}});
+    entry.body.push_back({uint32_t(Op::OpSelectionMerge), {oldId, 0}});
+    entry.body.push_back({uint32_t(Op::OpBranchConditional), {r, retId, oldId}});
+    spirv::Block ret{{uint32_t(Op::OpLabel), {retId}}, {{uint32_t(Op::OpReturn), {}}}};
+    fn.blocks.insert(fn.blocks.begin(), {std::move(entry), std::move(ret)});
+    return;
+  }
+}
+
+}  // namespace
+
+void lowerPrologue(Ctx& c, bool) {
+  const size_t appFunctions = c.m.functions.size();
+  Prologue p{c, c.b, {}, 0};
+  const bool intersection = c.stage == VK_SHADER_STAGE_INTERSECTION_BIT_KHR;
+  if (intersection) {
+    wrapReports(c, appFunctions);
+  } else {
+    // Copies of the built-ins this module declares (every use in the application goes to the copy).
+    for (const BuiltinField& field : kFields) {
+      for (size_t gi = 0; gi < c.m.globals.size(); ++gi) {
+        const Instruction g = c.m.globals[gi];
+        if (g.opcode != uint32_t(Op::OpVariable) || g.ops[2] != uint32_t(SC::Input)) continue;
+        bool found = false;
+        if (c.b.decorationValue(g.ops[1], uint32_t(spv::Decoration::BuiltIn), &found) != uint32_t(field.builtIn) ||
+            !found)
+          continue;
+        const uint32_t copy = c.b.variable(c.b.tPtr(uint32_t(SC::Private), c.b.pointee(g.ops[0])), uint32_t(SC::Private));
+        c.b.name(copy, "ser_builtin_" + std::to_string(uint32_t(field.builtIn)));
+        p.copies.push_back({g.ops[1], copy, field.member});
+      }
+    }
+    if (c.stage == VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR) {
+      p.realAttributes = findVariable(c.m, SC::HitAttributeKHR);
+      if (p.realAttributes) {
+        const uint32_t type = c.b.pointee(c.b.typeOf(p.realAttributes));
+        if (wordCount(c.b, type, "hitAttributeEXT variable") > 8)
+          fail("OpVariable", "hit attribute type over 32 bytes");
+        const uint32_t copy = c.b.variable(c.b.tPtr(uint32_t(SC::Private), type), uint32_t(SC::Private));
+        c.b.name(copy, "ser_hit_attributes");
+        p.copies.push_back({p.realAttributes, copy, kMemberCount});
+      } else {
+        // Triangle captures read the barycentrics from a hit attribute variable (DESIGN.md).
+        const uint32_t v2 = c.b.tVec(c.f32(), 2);
+        p.realAttributes = c.b.variable(c.b.tPtr(uint32_t(SC::HitAttributeKHR), v2), uint32_t(SC::HitAttributeKHR));
+        c.b.name(p.realAttributes, "ser_barycentrics");
+      }
+    }
+    redirectUses(c, p.copies, appFunctions);
+  }
+  insertEarlyReturn(c, p.make());
+}
+
+}  // namespace serlayer::lower
