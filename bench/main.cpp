@@ -41,6 +41,7 @@ struct Options {
   std::string device;
   std::string json;
   std::string validation = "off";
+  std::string serEmulation = "auto";
 };
 
 struct Row {
@@ -73,7 +74,7 @@ std::string fixed(double v, int digits) {
 }
 
 int run(const Options& o) {
-  ser::BenchInstance instance(o.validation == "on", o.device);
+  ser::BenchInstance instance(o.validation == "on", o.device, o.serEmulation);
   const ser::DeviceInfo& info = instance.device();
   if (auto reason = info.unsupportedReason({ser::Feature::RayTracingPipeline})) {
     std::cerr << "ser-bench: " << info.name << ": " << *reason << "\n";
@@ -101,6 +102,7 @@ int run(const Options& o) {
   std::cout << "device:           " << info.name << " (" << info.driverName << " " << info.driverInfo << ")\n"
             << "dialect:          " << (dialect ? ser::dialectName(*dialect) : "none: " + noSer) << "\n"
             << "reordering hint:  " << (serInfo ? ser::reorderModeName(serInfo->hint) : "-") << "\n"
+            << "SER emulation:    " << (info.serEmulation.empty() ? "no" : info.serEmulation) << "\n"
             << "subgroup size:    " << info.subgroupSize << "\n"
             << "timestamp period: " << timer.periodNs() << " ns\n"
             << "scene:            " << ser::kActivityInstances << " instances, " << ser::kActivityMaterials
@@ -178,6 +180,9 @@ int main(int argc, char** argv) {
   app.add_option("--json", o.json, "also write the figures (every sample) to FILE as JSON");
   app.add_option("--validation", o.validation, "Khronos validation layer: on or off (default off: it distorts timings)")
       ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--ser-emulation", o.serEmulation,
+                 "SER through VK_LAYER_SER_emulation: auto (lavapipe without SER only), on, off (default auto)")
+      ->check(CLI::IsMember({"on", "off", "auto"}));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,14 +5,15 @@
 namespace ser {
 
 struct BenchInstance::Impl {
-  explicit Impl(bool validation) : instance(validation ? ValidationMode::Required : ValidationMode::Off) {}
-  Instance instance;
+  std::unique_ptr<Instance> instance;
 };
 
-BenchInstance::BenchInstance(bool validation, const std::string& selector) {
+BenchInstance::BenchInstance(bool validation, const std::string& selector, const std::string& emulation) {
   try {
-    impl_ = std::make_unique<Impl>(validation);
-    device_ = &impl_->instance.select(selector);
+    impl_ = std::make_unique<Impl>();
+    impl_->instance = Instance::open(validation ? ValidationMode::Required : ValidationMode::Off,
+                                     parseSerEmulation(emulation).value_or(SerEmulation::Off), selector);
+    device_ = &impl_->instance->select(selector);
   } catch (const NoDeviceError& e) {
     throw BenchNoDevice(e.what());
   }

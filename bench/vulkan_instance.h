@@ -19,7 +19,8 @@ struct BenchNoDevice : std::runtime_error {
 class BenchInstance {
  public:
   // `selector`: a device index or name substring, empty for the first device.
-  BenchInstance(bool validation, const std::string& selector);
+  // `emulation`: --ser-emulation (framework/vk/ser_emulation.h): off, auto or on.
+  BenchInstance(bool validation, const std::string& selector, const std::string& emulation);
   ~BenchInstance();
   const DeviceInfo& device() const { return *device_; }
 

@@ -53,7 +53,7 @@ struct DeviceInfo {
   std::optional<SerInfo> serExt;
   std::optional<SerInfo> serNv;
   // Set when both SER extensions come from VK_LAYER_SER_emulation (framework/vk/ser_emulation.h): the
-  // layer's name, version and mode, e.g. "VK_LAYER_SER_emulation 1.0.0 (auto)". Empty: SER is the driver's.
+  // layer's name, version and mode, e.g. "VK_LAYER_SER_emulation version 1 (auto)". Empty: SER is the driver's.
   std::string serEmulation;
 
   bool hasExtension(const std::string& name) const { return extensions.count(name) != 0; }

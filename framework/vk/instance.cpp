@@ -47,7 +47,7 @@ std::string lower(std::string s) {
   return s;
 }
 
-// The layer's own report of itself: "VK_LAYER_SER_emulation 1.0.0", or nothing when the loader lacks it.
+// The layer's own report of itself: "VK_LAYER_SER_emulation version 1", or nothing when the loader lacks it.
 std::optional<std::string> layerVersion(const char* name) {
   uint32_t count = 0;
   vkEnumerateInstanceLayerProperties(&count, nullptr);
@@ -55,8 +55,7 @@ std::optional<std::string> layerVersion(const char* name) {
   vkEnumerateInstanceLayerProperties(&count, layers.data());
   for (const VkLayerProperties& l : layers)
     if (std::strcmp(l.layerName, name) == 0)
-      return std::string(name) + " " + std::to_string(l.implementationVersion >> 22) + "." +
-             std::to_string((l.implementationVersion >> 12) & 0x3FF) + "." + std::to_string(l.implementationVersion & 0xFFF);
+      return std::string(name) + " version " + std::to_string(l.implementationVersion);
   return std::nullopt;
 }
 

@@ -19,4 +19,11 @@ cache=${SER_SHADER_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/ser-suite/spirv}
 mkdir -p "$dst/spirv-cache"
 [ -d "$cache" ] && cp -r "$cache/." "$dst/spirv-cache/"
 cp /usr/share/vulkan/explicit_layer.d/VkLayer_khronos_validation.json "$dst/layers/"
+# The SER emulation layer (layer/): its library beside the others, its manifest naming it relative to itself.
+cp build/layer/libVkLayer_ser_emulation.so "$dst/lib/"
+for lib in $(ldd build/layer/libVkLayer_ser_emulation.so | awk '/=> \// {print $3}'); do cp -Ln "$lib" "$dst/lib/"; done
+sed 's|"library_path": *"[^"]*"|"library_path": "../lib/libVkLayer_ser_emulation.so"|' \
+  build/layer/VkLayer_ser_emulation.json > "$dst/layers/VkLayer_ser_emulation.json"
+grep -q '"../lib/libVkLayer_ser_emulation.so"' "$dst/layers/VkLayer_ser_emulation.json" ||
+  { echo "bundle: the layer manifest has no library_path to rewrite" >&2; exit 1; }
 strip --strip-debug "$dst/bin/"* "$dst/lib/"*.so* 2>/dev/null || true
