@@ -22,7 +22,7 @@ target_link_libraries(ser_lower PUBLIC ser_spirv_ir Vulkan::Headers)
 set_target_properties(ser_lower PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if(TARGET ser_framework)
-  add_executable(layer_lower_tests tests/spirv_ir_test.cpp tests/lower_probe_test.cpp)
+  add_executable(layer_lower_tests tests/spirv_ir_test.cpp tests/lower_probe_test.cpp tests/lower_targeted_test.cpp)
   target_link_libraries(layer_lower_tests PRIVATE ser_lower ser_framework SPIRV-Tools-static GTest::gtest_main)
   gtest_discover_tests(layer_lower_tests TEST_PREFIX layer/ DISCOVERY_TIMEOUT 60)
 endif()
@@ -38,14 +38,8 @@ target_link_libraries(VkLayer_ser_emulation PRIVATE Vulkan::Headers Vulkan::Util
 set_target_properties(VkLayer_ser_emulation PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
   POSITION_INDEPENDENT_CODE ON)
 target_link_options(VkLayer_ser_emulation PRIVATE -Wl,--no-undefined)
-# The lowering (lower/, target ser_layer_lower) when it exists; until then a stub that refuses SER modules.
-set(SER_LAYER_LOWER_TARGET ser_layer_lower CACHE STRING "Target providing serlayer::lowerPipeline")
-if(TARGET ${SER_LAYER_LOWER_TARGET})
-  target_link_libraries(VkLayer_ser_emulation PRIVATE ${SER_LAYER_LOWER_TARGET})
-else()
-  message(STATUS "layer: ${SER_LAYER_LOWER_TARGET} not defined, building the runtime with the lowering stub")
-  target_sources(VkLayer_ser_emulation PRIVATE runtime/lower_stub/lower_stub.cpp)
-endif()
+# The lowering (lower/: serlayer::lowerPipeline, captureClosestHit).
+target_link_libraries(VkLayer_ser_emulation PRIVATE ser_lower)
 
 # The manifest names the library by absolute path, so VK_ADD_LAYER_PATH=<build>/layer finds both.
 set(SER_LAYER_LIBRARY "$<TARGET_FILE:VkLayer_ser_emulation>")
@@ -62,7 +56,7 @@ if(SER_LAYER_RUNTIME_TESTS)
   add_dependencies(layer_runtime_tests VkLayer_ser_emulation)
   gtest_discover_tests(layer_runtime_tests TEST_PREFIX "layer/" DISCOVERY_MODE PRE_TEST
     PROPERTIES ENVIRONMENT
-    "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json;VK_ADD_LAYER_PATH=${CMAKE_CURRENT_BINARY_DIR};VK_SER_EMULATION_TEST_HOOKS=1")
+    "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json\\;VK_ADD_LAYER_PATH=${CMAKE_CURRENT_BINARY_DIR}\\;VK_SER_EMULATION_TEST_HOOKS=1")
 endif()
 # ==== END runtime targets ====
 

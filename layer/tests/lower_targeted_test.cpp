@@ -1,0 +1,313 @@
+// Targeted lowering tests on small assembled modules: what is emitted, what is refused and why.
+#include <gtest/gtest.h>
+
+#include <spirv-tools/libspirv.hpp>
+
+// volk (through the framework) before lower.h: it needs vulkan_core.h without prototypes.
+#include "layer/tests/spirv_test_util.h"
+#include "layer/lower/lower.h"
+#include "layer/spirv/module.h"
+
+namespace serlayer {
+namespace {
+
+const LoweringOptions kOptions{248, false};
+
+std::vector<uint32_t> assemble(const std::string& text) {
+  spvtools::SpirvTools tools(SPV_ENV_VULKAN_1_2);
+  std::vector<uint32_t> words;
+  std::string errors;
+  tools.SetMessageConsumer([&](spv_message_level_t, const char*, const spv_position_t& p, const char* m) {
+    errors += std::to_string(p.line) + ": " + m + "\n";
+  });
+  EXPECT_TRUE(tools.Assemble(text, &words)) << errors;
+  return words;
+}
+
+// A ray generation shader: a TLAS array binding (set 0 binding 3, 4 entries), another TLAS (binding 1), and
+// `body` between the loads and the return. %h is a Private hit object, %pay a payload.
+std::string raygen(const std::string& body, const std::string& extraDecl = "") {
+  return R"(
+OpCapability RayTracingKHR
+OpCapability ShaderInvocationReorderEXT
+OpCapability Shader
+OpExtension "SPV_KHR_ray_tracing"
+OpExtension "SPV_EXT_shader_invocation_reorder"
+OpMemoryModel Logical GLSL450
+OpEntryPoint RayGenerationKHR %main "main" %tlasArr %tlas1 %h %pay
+OpDecorate %tlasArr DescriptorSet 0
+OpDecorate %tlasArr Binding 3
+OpDecorate %tlas1 DescriptorSet 0
+OpDecorate %tlas1 Binding 1
+%void = OpTypeVoid
+%fn = OpTypeFunction %void
+%uint = OpTypeInt 32 0
+%int = OpTypeInt 32 1
+%float = OpTypeFloat 32
+%v3 = OpTypeVector %float 3
+%as = OpTypeAccelerationStructureKHR
+%u4 = OpConstant %uint 4
+%u0 = OpConstant %uint 0
+%u2 = OpConstant %uint 2
+%uFF = OpConstant %uint 255
+%f0 = OpConstant %float 0
+%f1 = OpConstant %float 1
+%orig = OpConstantComposite %v3 %f0 %f0 %f0
+%dir = OpConstantComposite %v3 %f0 %f0 %f1
+%asArr = OpTypeArray %as %u4
+%pAsArr = OpTypePointer UniformConstant %asArr
+%pAs = OpTypePointer UniformConstant %as
+%tlasArr = OpVariable %pAsArr UniformConstant
+%tlas1 = OpVariable %pAs UniformConstant
+%ho = OpTypeHitObjectEXT
+%pHo = OpTypePointer Private %ho
+%h = OpVariable %pHo Private
+%pPay = OpTypePointer RayPayloadKHR %v3
+%pay = OpVariable %pPay RayPayloadKHR
+)" + extraDecl + R"(
+%main = OpFunction %void None %fn
+%entry = OpLabel
+)" + body + R"(
+OpReturn
+OpFunctionEnd
+)";
+}
+
+const std::string kTraceElement2 = R"(
+%elem = OpAccessChain %pAs %tlasArr %u2
+%a = OpLoad %as %elem
+%b = OpLoad %as %tlas1
+OpHitObjectTraceRayEXT %h %b %u0 %uFF %u0 %u0 %u0 %orig %f0 %dir %f1 %pay
+OpHitObjectTraceRayEXT %h %a %u0 %uFF %u0 %u0 %u0 %orig %f0 %dir %f1 %pay
+OpHitObjectExecuteShaderEXT %h %pay
+)";
+
+PipelineLowering lowerOne(const std::vector<uint32_t>& words, VkShaderStageFlagBits stage = VK_SHADER_STAGE_RAYGEN_BIT_KHR) {
+  return lowerPipeline({{stage, words, "main"}}, kOptions);
+}
+
+// The OpFunctionCall operands of calls to the function named `name`.
+std::vector<std::vector<uint32_t>> callsTo(const std::vector<uint32_t>& words, const std::string& name) {
+  const spirv::Module m = spirv::Module::parse(words);
+  uint32_t id = 0;
+  for (const auto& d : m.debug)
+    if (d.opcode == 5 && spirv::decodeString(d.ops, 1) == name) id = d.ops[0];
+  std::vector<std::vector<uint32_t>> calls;
+  m.forEach([&](const spirv::Instruction& i) {
+    if (i.opcode == 57 && i.ops[2] == id) calls.push_back(i.ops);
+  });
+  return calls;
+}
+
+uint32_t constantValue(const std::vector<uint32_t>& words, uint32_t id) {
+  const spirv::Module m = spirv::Module::parse(words);
+  for (const auto& g : m.globals)
+    if (g.opcode == 43 && g.ops[1] == id) return g.ops[2];
+  return ~0u;
+}
+
+TEST(LowerTargeted, AssembledTraceLowersToCaptureCallsAndValidates) {
+  const PipelineLowering out = lowerOne(assemble(raygen(kTraceElement2)));
+  ASSERT_TRUE(out.usesSer);
+  EXPECT_EQ(testutil::validate(out.stages[0]), "") << testutil::disassemble(out.stages[0]);
+  const std::string text = testutil::disassemble(out.stages[0]);
+  EXPECT_NE(text.find("OpTraceRayKHR"), std::string::npos);
+  EXPECT_NE(text.find("PhysicalStorageBuffer64"), std::string::npos);
+  EXPECT_EQ(text.find("HitObject"), std::string::npos);
+  EXPECT_EQ(callsTo(out.stages[0], "ser_begin_capture").size(), 2u);
+  EXPECT_EQ(callsTo(out.stages[0], "ser_end_capture").size(), 2u);
+  EXPECT_EQ(callsTo(out.stages[0], "ser_execute_" + std::to_string(0)).size(), 0u);  // named by payload id
+  // The push-constant block holds the dispatch info address at pushOffset.
+  EXPECT_NE(text.find("Offset 248"), std::string::npos);
+}
+
+TEST(LowerTargeted, AsOperandTracingPicksTheDescriptorArrayElement) {
+  const PipelineLowering out = lowerOne(assemble(raygen(kTraceElement2)));
+  // Entries in first-use order: binding 1 (1 entry) then binding 3 (4 entries, starting at 1).
+  ASSERT_EQ(out.asBindings.size(), 2u);
+  EXPECT_EQ(out.asBindings[0].binding, 1u);
+  EXPECT_EQ(out.asBindings[0].firstEntry, 0u);
+  EXPECT_EQ(out.asBindings[1].binding, 3u);
+  EXPECT_EQ(out.asBindings[1].count, 4u);
+  EXPECT_EQ(out.asBindings[1].firstEntry, 1u);
+  EXPECT_EQ(out.descriptorEntries, 5u);
+  EXPECT_FALSE(out.needsTlasList);
+  // ser_end_capture's last argument is the AS entry: 0 for binding 1, 1 + 2 = 3 for element 2 of binding 3.
+  const auto calls = callsTo(out.stages[0], "ser_end_capture");
+  ASSERT_EQ(calls.size(), 2u);
+  EXPECT_EQ(constantValue(out.stages[0], calls[0].back()), 0u);
+  EXPECT_EQ(constantValue(out.stages[0], calls[1].back()), 3u);
+}
+
+TEST(LowerTargeted, AddressOperandSearchesTheTlasList) {
+  const std::string body = R"(
+%addr = OpCompositeConstruct %v2u %u0 %u0
+%a = OpConvertUToAccelerationStructureKHR %as %addr
+OpHitObjectTraceRayEXT %h %a %u0 %uFF %u0 %u0 %u0 %orig %f0 %dir %f1 %pay
+)";
+  const PipelineLowering out = lowerOne(assemble(raygen(body, "%v2u = OpTypeVector %uint 2\n")));
+  EXPECT_TRUE(out.needsTlasList);
+  EXPECT_EQ(callsTo(out.stages[0], "ser_find_as").size(), 1u);
+  EXPECT_EQ(testutil::validate(out.stages[0]), "") << testutil::disassemble(out.stages[0]);
+}
+
+void expectRefused(const std::string& body, const std::string& opcode, const std::string& extraDecl = "") {
+  try {
+    lowerOne(assemble(raygen(body, extraDecl)));
+    ADD_FAILURE() << opcode << " was lowered";
+  } catch (const LoweringError& e) {
+    EXPECT_NE(std::string(e.what()).find(opcode), std::string::npos) << e.what();
+  }
+}
+
+TEST(LowerTargeted, MotionFormsAreRefusedByName) {
+  expectRefused("%b = OpLoad %as %tlas1\nOpHitObjectTraceRayMotionEXT %h %b %u0 %uFF %u0 %u0 %u0 %orig %f0 %dir %f1 %f0 %pay\n",
+                "OpHitObjectTraceRayMotionEXT");
+  expectRefused("OpHitObjectRecordMissMotionEXT %h %u0 %u0 %orig %f0 %dir %f1 %f0\n", "OpHitObjectRecordMissMotionEXT");
+}
+
+TEST(LowerTargeted, CurrentTimeIsRefusedByName) {
+  expectRefused("%t = OpHitObjectGetCurrentTimeEXT %float %h\n", "OpHitObjectGetCurrentTimeEXT");
+}
+
+TEST(LowerTargeted, UntraceableAsOperandIsRefused) {
+  // An AS selected by OpSelect between two descriptors cannot be traced to one entry.
+  const std::string body = R"(
+%a = OpLoad %as %tlas1
+%elem = OpAccessChain %pAs %tlasArr %u2
+%b = OpLoad %as %elem
+%s = OpSelect %as %true %a %b
+OpHitObjectTraceRayEXT %h %s %u0 %uFF %u0 %u0 %u0 %orig %f0 %dir %f1 %pay
+)";
+  expectRefused(body, "OpHitObjectTraceRayEXT", "%bool = OpTypeBool\n%true = OpConstantTrue %bool\n");
+}
+
+TEST(LowerTargeted, OversizedAndWideAttributesAreRefused) {
+  const std::string decl64 = "%double = OpTypeFloat 64\n%pAttr = OpTypePointer HitObjectAttributeEXT %double\n"
+                             "%attr = OpVariable %pAttr HitObjectAttributeEXT\n";
+  try {
+    spvtools::SpirvTools tools(SPV_ENV_VULKAN_1_2);
+    std::string text = raygen("OpHitObjectGetAttributesEXT %h %attr\n", decl64);
+    text.insert(text.find("OpCapability Shader"), "OpCapability Float64\n");
+    lowerOne(assemble(text));
+    ADD_FAILURE() << "64-bit attributes were lowered";
+  } catch (const LoweringError& e) {
+    EXPECT_NE(std::string(e.what()).find("OpHitObjectGetAttributesEXT"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("64-bit"), std::string::npos) << e.what();
+  }
+  const std::string declBig = "%u9 = OpConstant %uint 9\n%arr9 = OpTypeArray %float %u9\n"
+                              "%pAttr = OpTypePointer HitObjectAttributeEXT %arr9\n"
+                              "%attr = OpVariable %pAttr HitObjectAttributeEXT\n";
+  expectRefused("OpHitObjectGetAttributesEXT %h %attr\n", "OpHitObjectGetAttributesEXT", declBig);
+}
+
+TEST(LowerTargeted, ReorderIsRemovedAndGettersBecomeLoads) {
+  const std::string body = R"(
+OpHitObjectRecordEmptyEXT %h
+OpReorderThreadWithHintEXT %u0 %u0
+OpReorderThreadWithHitObjectEXT %h
+%k = OpHitObjectGetHitKindEXT %uint %h
+%i = OpHitObjectGetInstanceIdEXT %int %h
+%e = OpHitObjectIsEmptyEXT %bool %h
+)";
+  const PipelineLowering out = lowerOne(assemble(raygen(body, "%bool = OpTypeBool\n")));
+  EXPECT_EQ(testutil::validate(out.stages[0]), "") << testutil::disassemble(out.stages[0]);
+  const std::string text = testutil::disassemble(out.stages[0]);
+  EXPECT_EQ(text.find("Reorder"), std::string::npos);
+  EXPECT_NE(text.find("OpConstantNull"), std::string::npos);  // record empty stores a null object
+  // The int-typed getter is a bitcast of the uint member.
+  EXPECT_NE(text.find("OpBitcast %int"), std::string::npos);
+}
+
+TEST(LowerTargeted, ModuleWithoutSerIsLeftAlone) {
+  const std::string plain = R"(
+OpCapability RayTracingKHR
+OpCapability Shader
+OpExtension "SPV_KHR_ray_tracing"
+OpMemoryModel Logical GLSL450
+OpEntryPoint RayGenerationKHR %main "main"
+%void = OpTypeVoid
+%fn = OpTypeFunction %void
+%main = OpFunction %void None %fn
+%entry = OpLabel
+OpReturn
+OpFunctionEnd
+)";
+  const auto words = assemble(plain);
+  const PipelineLowering out = lowerOne(words);
+  EXPECT_FALSE(out.usesSer);
+  ASSERT_EQ(out.stages.size(), 1u);
+  EXPECT_EQ(out.stages[0], words);
+}
+
+TEST(LowerTargeted, CaptureClosestHitValidates) {
+  for (bool fetch : {false, true}) {
+    const auto words = captureClosestHit({248, fetch});
+    EXPECT_EQ(testutil::validate(words), "") << testutil::disassemble(words);
+    const std::string text = testutil::disassemble(words);
+    EXPECT_NE(text.find("ClosestHitKHR"), std::string::npos);
+    EXPECT_NE(text.find("HitAttributeKHR"), std::string::npos);  // the declared vec2 for barycentrics
+    EXPECT_EQ(text.find("HitTriangleVertexPositionsKHR") != std::string::npos, fetch);
+    EXPECT_EQ(callsTo(words, "ser_prologue").size(), 1u);
+    EXPECT_EQ(callsTo(words, "ser_store_object").size(), 1u);
+  }
+}
+
+TEST(LowerTargeted, ClosestHitBuiltinsAreReadThroughPrivateCopies) {
+  const std::string chit = R"(
+OpCapability RayTracingKHR
+OpCapability Shader
+OpExtension "SPV_KHR_ray_tracing"
+OpMemoryModel Logical GLSL450
+OpEntryPoint ClosestHitKHR %main "main" %tmax %o2w %attr
+OpDecorate %tmax BuiltIn RayTmaxKHR
+OpDecorate %o2w BuiltIn ObjectToWorldKHR
+%void = OpTypeVoid
+%fn = OpTypeFunction %void
+%float = OpTypeFloat 32
+%v3 = OpTypeVector %float 3
+%v2 = OpTypeVector %float 2
+%m43 = OpTypeMatrix %v3 4
+%int = OpTypeInt 32 1
+%i1 = OpConstant %int 1
+%pIn = OpTypePointer Input %float
+%tmax = OpVariable %pIn Input
+%pM = OpTypePointer Input %m43
+%pV = OpTypePointer Input %v3
+%o2w = OpVariable %pM Input
+%pA = OpTypePointer HitAttributeKHR %v2
+%attr = OpVariable %pA HitAttributeKHR
+%pF = OpTypePointer Function %float
+%main = OpFunction %void None %fn
+%entry = OpLabel
+%local = OpVariable %pF Function
+%t = OpLoad %float %tmax
+%col = OpAccessChain %pV %o2w %i1
+%c = OpLoad %v3 %col
+%a = OpLoad %v2 %attr
+OpStore %local %t
+OpReturn
+OpFunctionEnd
+)";
+  const auto words = assemble(chit);
+  // With a SER raygen in the pipeline, the closest-hit is lowered too.
+  const auto rgen = assemble(raygen("OpHitObjectRecordEmptyEXT %h\n"));
+  const PipelineLowering out = lowerPipeline({{VK_SHADER_STAGE_RAYGEN_BIT_KHR, rgen, "main"},
+                                              {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, words, "main"}},
+                                             kOptions);
+  ASSERT_EQ(out.stages.size(), 2u);
+  EXPECT_EQ(testutil::validate(out.stages[1]), "") << testutil::disassemble(out.stages[1]);
+  const spirv::Module m = spirv::Module::parse(out.stages[1]);
+  // The application's function: the new entry block calls the prologue and branches; its loads read
+  // Private pointers (the copies), the access chain into ObjectToWorld is retyped Private.
+  const auto& main = m.functions[0];
+  ASSERT_GE(main.blocks.size(), 3u);
+  EXPECT_EQ(main.blocks[0].body.back().opcode, 250u);  // OpBranchConditional
+  EXPECT_EQ(main.blocks[0].body.front().opcode, 59u);  // the moved OpVariable
+  const std::string text = testutil::disassemble(out.stages[1]);
+  EXPECT_NE(text.find("OpAccessChain %_ptr_Private_v3float"), std::string::npos) << text;
+  EXPECT_EQ(callsTo(out.stages[1], "ser_prologue").size(), 1u);
+}
+
+}  // namespace
+}  // namespace serlayer
