@@ -64,6 +64,10 @@ uint32_t Builder::tFn(uint32_t ret, const std::vector<uint32_t>& params) {
   return uniqueType(uint32_t(Op::OpTypeFunction), ops);
 }
 
+uint32_t Builder::tAccelerationStructure() {
+  return uniqueType(uint32_t(Op::OpTypeAccelerationStructureKHR), {});
+}
+
 uint32_t Builder::tArray(uint32_t element, uint32_t length) {
   auto key = std::make_pair(element, length);
   if (auto it = arrays_.find(key); it != arrays_.end()) return it->second;

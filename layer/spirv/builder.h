@@ -30,6 +30,7 @@ class Builder {
   uint32_t tMat(uint32_t column, uint32_t n);
   uint32_t tPtr(uint32_t storageClass, uint32_t pointee);
   uint32_t tFn(uint32_t ret, const std::vector<uint32_t>& params);
+  uint32_t tAccelerationStructure();
   uint32_t tArray(uint32_t element, uint32_t length);  // the builder's own (cached per element/length)
   uint32_t tRuntimeArrayFresh(uint32_t element);
   uint32_t tStructFresh(const std::vector<uint32_t>& members);
