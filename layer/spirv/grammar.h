@@ -19,8 +19,9 @@ bool hasResultType(uint32_t opcode);
 bool hasResult(uint32_t opcode);
 
 // Calls visit(wordIndex, role) for every operand word (words exclude the opcode/length word).
-// OpSwitch literals are taken as 32-bit (a 64-bit selector is not supported, throws std::runtime_error);
-// OpConstant/OpSpecConstant values take the remaining words.
+// OpSwitch case literals are taken as one word each (a 64-bit selector is misclassified: not supported);
+// OpConstant/OpSpecConstant values take the remaining words. Throws std::runtime_error for an unknown opcode
+// or words the grammar does not describe.
 void walkOperands(uint32_t opcode, std::span<const uint32_t> words,
                   const std::function<void(size_t, Role)>& visit);
 
