@@ -51,6 +51,35 @@ VKAPI_ATTR VkResult VKAPI_CALL TestGetLayoutInfo(VkDevice device, VkPipelineLayo
   return VK_SUCCESS;
 }
 
+// Registers an ordinary pipeline as if the lowering had lowered it, with the given metadata
+// (asBindings: 4 words each, set/binding/count/firstEntry), so the trace-rays and submit paths can be
+// tested before, and independently of, the lowering.
+VKAPI_ATTR VkResult VKAPI_CALL TestMarkLowered(VkDevice device, VkPipeline pipeline, VkPipelineLayout layout,
+                                               uint32_t bindingCount, const uint32_t* bindings,
+                                               uint32_t descriptorEntries, VkBool32 needsTlasList) {
+  DeviceData* dev = deviceOf(device);
+  std::lock_guard lock(dev->mu);
+  if (!dev->layouts.count(layout)) return VK_ERROR_UNKNOWN;
+  PipelineInfo info;
+  info.layout = layout;
+  for (uint32_t i = 0; i < bindingCount; ++i)
+    info.asBindings.push_back({bindings[4 * i], bindings[4 * i + 1], bindings[4 * i + 2], bindings[4 * i + 3]});
+  info.descriptorEntries = descriptorEntries;
+  info.needsTlasList = needsTlasList;
+  info.needsSelector = true;
+  dev->pipelines[pipeline] = std::move(info);
+  return VK_SUCCESS;
+}
+
+// The selector TLAS the layer built last (VK_NULL_HANDLE before any), for tracing into it directly.
+VKAPI_ATTR VkResult VKAPI_CALL TestGetSelector(VkDevice device, VkAccelerationStructureKHR* as, uint32_t* records) {
+  DeviceData* dev = deviceOf(device);
+  std::lock_guard lock(dev->mu);
+  *as = dev->selector.built.empty() ? VK_NULL_HANDLE : dev->selector.built.back().as;
+  *records = dev->selector.built.empty() ? 0 : dev->selector.built.back().records;
+  return VK_SUCCESS;
+}
+
 }  // namespace
 
 PFN_vkVoidFunction testHook(const char* name) {
@@ -63,6 +92,10 @@ PFN_vkVoidFunction testHook(const char* name) {
     return reinterpret_cast<PFN_vkVoidFunction>(&TestGetInstanceCopy);
   if (std::strcmp(name, "vkSerEmulationTestGetLayoutInfo") == 0)
     return reinterpret_cast<PFN_vkVoidFunction>(&TestGetLayoutInfo);
+  if (std::strcmp(name, "vkSerEmulationTestMarkLowered") == 0)
+    return reinterpret_cast<PFN_vkVoidFunction>(&TestMarkLowered);
+  if (std::strcmp(name, "vkSerEmulationTestGetSelector") == 0)
+    return reinterpret_cast<PFN_vkVoidFunction>(&TestGetSelector);
   return nullptr;
 }
 

@@ -179,13 +179,89 @@ void RuntimeTest::submitAndWait(const std::function<void(VkCommandBuffer)>& fn) 
   vkFreeCommandBuffers(device, pool, 1, &cb);
 }
 
+Accel RuntimeTest::buildAccel(VkCommandBuffer cb, const VkAccelerationStructureGeometryKHR& geometry,
+                              VkAccelerationStructureTypeKHR type, uint32_t count, uint32_t primitiveOffset,
+                              HostBuffer& scratch) {
+  VkAccelerationStructureBuildGeometryInfoKHR info{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_GEOMETRY_INFO_KHR};
+  info.type = type;
+  info.mode = VK_BUILD_ACCELERATION_STRUCTURE_MODE_BUILD_KHR;
+  info.geometryCount = 1;
+  info.pGeometries = &geometry;
+  VkAccelerationStructureBuildSizesInfoKHR sizes{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_SIZES_INFO_KHR};
+  vkGetAccelerationStructureBuildSizesKHR(device, VK_ACCELERATION_STRUCTURE_BUILD_TYPE_DEVICE_KHR, &info, &count, &sizes);
+  Accel a;
+  a.storage = createBuffer(sizes.accelerationStructureSize, VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_STORAGE_BIT_KHR);
+  VkAccelerationStructureCreateInfoKHR ci{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_CREATE_INFO_KHR};
+  ci.buffer = a.storage.buffer;
+  ci.size = sizes.accelerationStructureSize;
+  ci.type = type;
+  EXPECT_EQ(vkCreateAccelerationStructureKHR(device, &ci, nullptr, &a.as), VK_SUCCESS);
+  VkAccelerationStructureDeviceAddressInfoKHR ai{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_DEVICE_ADDRESS_INFO_KHR};
+  ai.accelerationStructure = a.as;
+  a.address = vkGetAccelerationStructureDeviceAddressKHR(device, &ai);
+  scratch = createBuffer(sizes.buildScratchSize + 256, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+  info.dstAccelerationStructure = a.as;
+  info.scratchData.deviceAddress = (scratch.address + 255) / 256 * 256;
+  VkAccelerationStructureBuildRangeInfoKHR range{count, primitiveOffset, 0, 0};
+  const VkAccelerationStructureBuildRangeInfoKHR* pRange = &range;
+  vkCmdBuildAccelerationStructuresKHR(cb, 1, &info, &pRange);
+  return a;
+}
+
+VkPipeline RuntimeTest::createPipeline(VkPipelineLayout layout, const std::vector<ShaderStage>& stages,
+                                       const std::vector<VkRayTracingShaderGroupCreateInfoKHR>& groups) {
+  std::vector<VkShaderModule> modules;
+  std::vector<VkPipelineShaderStageCreateInfo> infos;
+  for (const ShaderStage& s : stages) {
+    VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    ci.codeSize = s.spirv.size() * 4;
+    ci.pCode = s.spirv.data();
+    VkShaderModule m = VK_NULL_HANDLE;
+    EXPECT_EQ(vkCreateShaderModule(device, &ci, nullptr, &m), VK_SUCCESS);
+    modules.push_back(m);
+    VkPipelineShaderStageCreateInfo st{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+    st.stage = s.stage;
+    st.module = m;
+    st.pName = "main";
+    infos.push_back(st);
+  }
+  VkRayTracingPipelineCreateInfoKHR pci{VK_STRUCTURE_TYPE_RAY_TRACING_PIPELINE_CREATE_INFO_KHR};
+  pci.stageCount = uint32_t(infos.size());
+  pci.pStages = infos.data();
+  pci.groupCount = uint32_t(groups.size());
+  pci.pGroups = groups.data();
+  pci.maxPipelineRayRecursionDepth = 1;
+  pci.layout = layout;
+  VkPipeline p = VK_NULL_HANDLE;
+  EXPECT_EQ(vkCreateRayTracingPipelinesKHR(device, VK_NULL_HANDLE, VK_NULL_HANDLE, 1, &pci, nullptr, &p), VK_SUCCESS);
+  for (VkShaderModule m : modules) vkDestroyShaderModule(device, m, nullptr);
+  return p;
+}
+
+VkRayTracingShaderGroupCreateInfoKHR RuntimeTest::group(VkRayTracingShaderGroupTypeKHR type, uint32_t general,
+                                                        uint32_t closestHit, uint32_t intersection) {
+  VkRayTracingShaderGroupCreateInfoKHR g{VK_STRUCTURE_TYPE_RAY_TRACING_SHADER_GROUP_CREATE_INFO_KHR};
+  g.type = type;
+  g.generalShader = general;
+  g.closestHitShader = closestHit;
+  g.anyHitShader = VK_SHADER_UNUSED_KHR;
+  g.intersectionShader = intersection;
+  return g;
+}
+
+void RuntimeTest::destroyAccel(Accel& a) {
+  vkDestroyAccelerationStructureKHR(device, a.as, nullptr);
+  destroy(a.storage);
+}
+
 std::vector<uint32_t> RuntimeTest::compile(const std::string& glsl, VkShaderStageFlagBits stage) {
   static const bool init = glslang::InitializeProcess();
   (void)init;
-  const EShLanguage lang = stage == VK_SHADER_STAGE_RAYGEN_BIT_KHR        ? EShLangRayGen
-                           : stage == VK_SHADER_STAGE_MISS_BIT_KHR        ? EShLangMiss
-                           : stage == VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR ? EShLangClosestHit
-                                                                          : EShLangAnyHit;
+  const EShLanguage lang = stage == VK_SHADER_STAGE_RAYGEN_BIT_KHR         ? EShLangRayGen
+                           : stage == VK_SHADER_STAGE_MISS_BIT_KHR         ? EShLangMiss
+                           : stage == VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR  ? EShLangClosestHit
+                           : stage == VK_SHADER_STAGE_INTERSECTION_BIT_KHR ? EShLangIntersect
+                                                                           : EShLangAnyHit;
   glslang::TShader shader(lang);
   const char* src = glsl.c_str();
   shader.setStrings(&src, 1);

@@ -22,6 +22,12 @@ struct HostBuffer {
   VkDeviceSize size = 0;
 };
 
+struct Accel {
+  HostBuffer storage;
+  VkAccelerationStructureKHR as = VK_NULL_HANDLE;
+  VkDeviceAddress address = 0;
+};
+
 class RuntimeTest : public ::testing::Test {
  protected:
   void SetUp() override;
@@ -32,6 +38,17 @@ class RuntimeTest : public ::testing::Test {
   void destroy(HostBuffer& b);
   // Records with fn into a fresh command buffer, submits and waits.
   void submitAndWait(const std::function<void(VkCommandBuffer)>& fn);
+  // Sizes, creates and records the build of one AS; the caller frees scratch after the submit.
+  Accel buildAccel(VkCommandBuffer cb, const VkAccelerationStructureGeometryKHR& geometry,
+                   VkAccelerationStructureTypeKHR type, uint32_t count, uint32_t primitiveOffset, HostBuffer& scratch);
+  void destroyAccel(Accel& a);
+  struct ShaderStage { VkShaderStageFlagBits stage; std::vector<uint32_t> spirv; };
+  // A pipeline of the stages (entry points "main"), recursion depth 1; the modules are destroyed again.
+  VkPipeline createPipeline(VkPipelineLayout layout, const std::vector<ShaderStage>& stages,
+                            const std::vector<VkRayTracingShaderGroupCreateInfoKHR>& groups);
+  static VkRayTracingShaderGroupCreateInfoKHR group(VkRayTracingShaderGroupTypeKHR type, uint32_t general,
+                                                    uint32_t closestHit = VK_SHADER_UNUSED_KHR,
+                                                    uint32_t intersection = VK_SHADER_UNUSED_KHR);
   std::vector<uint32_t> compile(const std::string& glsl, VkShaderStageFlagBits stage);
   template <typename F>
   F hook(const char* name) {

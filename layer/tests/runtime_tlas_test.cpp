@@ -10,44 +10,7 @@ namespace {
 using GetInstanceCopy = VkResult(VKAPI_PTR*)(VkDevice, VkAccelerationStructureKHR, uint32_t*,
                                              VkAccelerationStructureInstanceKHR*);
 
-class RuntimeTlas : public RuntimeTest {
- protected:
-  struct Accel { HostBuffer storage; VkAccelerationStructureKHR as = VK_NULL_HANDLE; VkDeviceAddress address = 0; };
-
-  // Sizes, creates and records the build of one AS; scratch is freed by the caller after the submit.
-  Accel build(VkCommandBuffer cb, const VkAccelerationStructureGeometryKHR& geometry, VkAccelerationStructureTypeKHR type,
-              uint32_t count, uint32_t primitiveOffset, HostBuffer& scratch) {
-    VkAccelerationStructureBuildGeometryInfoKHR info{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_GEOMETRY_INFO_KHR};
-    info.type = type;
-    info.mode = VK_BUILD_ACCELERATION_STRUCTURE_MODE_BUILD_KHR;
-    info.geometryCount = 1;
-    info.pGeometries = &geometry;
-    VkAccelerationStructureBuildSizesInfoKHR sizes{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_SIZES_INFO_KHR};
-    vkGetAccelerationStructureBuildSizesKHR(device, VK_ACCELERATION_STRUCTURE_BUILD_TYPE_DEVICE_KHR, &info, &count, &sizes);
-    Accel a;
-    a.storage = createBuffer(sizes.accelerationStructureSize, VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_STORAGE_BIT_KHR);
-    VkAccelerationStructureCreateInfoKHR ci{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_CREATE_INFO_KHR};
-    ci.buffer = a.storage.buffer;
-    ci.size = sizes.accelerationStructureSize;
-    ci.type = type;
-    EXPECT_EQ(vkCreateAccelerationStructureKHR(device, &ci, nullptr, &a.as), VK_SUCCESS);
-    VkAccelerationStructureDeviceAddressInfoKHR ai{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_DEVICE_ADDRESS_INFO_KHR};
-    ai.accelerationStructure = a.as;
-    a.address = vkGetAccelerationStructureDeviceAddressKHR(device, &ai);
-    scratch = createBuffer(sizes.buildScratchSize + 256, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-    info.dstAccelerationStructure = a.as;
-    info.scratchData.deviceAddress = (scratch.address + 255) / 256 * 256;
-    VkAccelerationStructureBuildRangeInfoKHR range{count, primitiveOffset, 0, 0};
-    const VkAccelerationStructureBuildRangeInfoKHR* pRange = &range;
-    vkCmdBuildAccelerationStructuresKHR(cb, 1, &info, &pRange);
-    return a;
-  }
-
-  void destroyAccel(Accel& a) {
-    vkDestroyAccelerationStructureKHR(device, a.as, nullptr);
-    destroy(a.storage);
-  }
-};
+using RuntimeTlas = RuntimeTest;
 
 VkAccelerationStructureInstanceKHR makeInstance(uint32_t i, VkDeviceAddress blas) {
   VkAccelerationStructureInstanceKHR v{};
@@ -85,7 +48,7 @@ TEST_F(RuntimeTlas, BuildLeavesInstanceCopyAfterTheInstanceBufferIsFreed) {
     Accel blas, tlas;
     std::vector<VkAccelerationStructureInstanceKHR> expected;
     submitAndWait([&](VkCommandBuffer cb) {
-      blas = build(cb, tri, VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR, 1, 0, blasScratch);
+      blas = buildAccel(cb, tri, VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR, 1, 0, blasScratch);
     });
     // One instance before the range: primitiveOffset skips it (it must be a multiple of 16 bytes).
     HostBuffer instances = createBuffer((count + 1) * sizeof(VkAccelerationStructureInstanceKHR),
@@ -98,7 +61,7 @@ TEST_F(RuntimeTlas, BuildLeavesInstanceCopyAfterTheInstanceBufferIsFreed) {
     top.geometry.instances = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_INSTANCES_DATA_KHR};
     top.geometry.instances.data.deviceAddress = instances.address;
     submitAndWait([&](VkCommandBuffer cb) {
-      tlas = build(cb, top, VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR, count,
+      tlas = buildAccel(cb, top, VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR, count,
                    sizeof(VkAccelerationStructureInstanceKHR), tlasScratch);
     });
     destroy(instances);  // what the suite does right after the build
