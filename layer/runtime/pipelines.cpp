@@ -37,6 +37,19 @@ std::vector<uint32_t> stageSpirv(DeviceData& dev, const VkPipelineShaderStageCre
   return {};
 }
 
+// Whether a module declares ShaderInvocationReorderEXT/NV (OpCapability 5388 / 5383).
+bool declaresSer(const uint32_t* w, size_t n) {
+  constexpr uint32_t kOpCapability = 17, kCapEXT = 5388, kCapNV = 5383;
+  for (size_t i = 5; i < n;) {
+    const uint32_t count = w[i] >> 16, op = w[i] & 0xFFFF;
+    if (count == 0) break;
+    if (op == kOpCapability && i + 1 < n && (w[i + 1] == kCapEXT || w[i + 1] == kCapNV)) return true;
+    if (op != kOpCapability && op != 11 /* OpExtension */ && op != 12 /* OpExtInstImport */) break;  // capabilities come first
+    i += count;
+  }
+  return false;
+}
+
 VkShaderModule makeModule(DeviceData& dev, const std::vector<uint32_t>& words) {
   VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
   ci.codeSize = words.size() * 4;
@@ -157,7 +170,25 @@ VKAPI_ATTR void VKAPI_CALL DestroyPipelineLayout(VkDevice device, VkPipelineLayo
 VKAPI_ATTR VkResult VKAPI_CALL CreateShaderModule(VkDevice device, const VkShaderModuleCreateInfo* ci,
                                                   const VkAllocationCallbacks* alloc, VkShaderModule* out) {
   DeviceData* dev = deviceOf(device);
-  VkResult r = dev->vt.CreateShaderModule(device, ci, alloc, out);
+  VkResult r;
+  if (declaresSer(ci->pCode, ci->codeSize / 4)) {
+    // The driver (and any layer below) must not see SER: the device was created without it
+    // (VUID-VkShaderModuleCreateInfo-pCode-08742). A pipeline using this module always gets lowered
+    // modules substituted, so what the driver holds under this handle is never used: a valid stand-in.
+    std::vector<uint32_t> standIn;
+    try {
+      standIn = captureClosestHit({dev->pushOffset, dev->positionFetch});
+    } catch (const LoweringError& e) {
+      layerMessage(e.what());
+      return VK_ERROR_UNKNOWN;
+    }
+    VkShaderModuleCreateInfo copy = *ci;
+    copy.codeSize = standIn.size() * 4;
+    copy.pCode = standIn.data();
+    r = dev->vt.CreateShaderModule(device, &copy, alloc, out);
+  } else {
+    r = dev->vt.CreateShaderModule(device, ci, alloc, out);
+  }
   if (r != VK_SUCCESS) return r;
   std::lock_guard lock(dev->mu);
   dev->modules[*out].assign(ci->pCode, ci->pCode + ci->codeSize / 4);
