@@ -57,10 +57,12 @@ Result runGetters(Session& session, const ProbeKey& key, const SceneData& d, con
   const ProbeResult& result = runProbe(session, key, scene, inputs, hint, bits);
   Expectations expect;
   auto errors = std::make_shared<ErrorStats>();
-  size_t rays = 0;
+  size_t rays = 0, leaks = 0;
+  std::string leakRays;
   for (size_t i = 0; i < scene.rays.size(); ++i) {
     const HitObjectRecord& got = result.probes[i];
     const RayExpectation x = expectationFor(key, scene, i, (*d.rays)[i], inputs[i], got);
+    if (x.leak && leaks++ < 3) leakRays += (leakRays.empty() ? "" : ", ") + std::to_string(i);
     const bool ran = got.probed == 1;
     if (ran != x.probed && !(x.mayProbe && !x.probed)) {
       expect.mismatch(i, "probe", ran ? "the probe ran in a shader the ray must not reach"
@@ -78,6 +80,12 @@ Result runGetters(Session& session, const ProbeKey& key, const SceneData& d, con
   }
   Result r = expect.result();
   r.message = std::to_string(rays) + " rays, " + r.message;
+  if (expect.ok() && leaks) {
+    // raytraversal.adoc, Watertightness: "should not ... miss when a ray intersects a shared edge".
+    r.status = Status::QualityWarning;
+    r.message = std::to_string(leaks) + " rays passed between two triangles through their shared edge (rays " +
+                leakRays + (leaks > 3 ? ", ..." : "") + "); " + r.message;
+  }
   r.errors = errors;
   return beyondFloat(std::move(r), scene.beyondFloat);
 }

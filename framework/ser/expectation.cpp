@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "framework/reference/outcome.h"
+#include "framework/reference/tolerance.h"
 
 namespace ser {
 
@@ -120,12 +121,16 @@ RayExpectation expectationFor(const ProbeKey& key, const Scene& scene, size_t i,
   // Trace: the outcome the implementation chose, if it is an acceptable one, else the primary outcome.
   const HitRecord identity = identityOf(got);
   size_t chosen = 0;
-  for (size_t k = 0; k < outcome.acceptable.size(); ++k)
-    if (sameOutcome(outcome.acceptable[k], identity)) { chosen = k; break; }
+  bool found = false;
+  for (size_t k = 0; k < outcome.acceptable.size() && !found; ++k)
+    if (sameOutcome(outcome.acceptable[k], identity)) { chosen = k; found = true; }
   e.expected = outcome.acceptable[chosen];
+  if (!found)
+    for (const HitRecord& v : outcome.watertightnessViolations)
+      if (sameOutcome(v, identity)) { e.expected = v; e.leak = true; break; }
   if (e.expected.hit) {
     e.kind = ObjectKind::Hit;
-    e.tol = expected.tolerances.at(chosen);
+    e.tol = e.leak ? tolerancesFor(scene, ray, e.expected) : expected.tolerances.at(chosen);
   } else {
     e.kind = ObjectKind::Miss;
     e.tMax = ray.tMax;

@@ -22,6 +22,10 @@ struct RayExpectation {
   bool exactTMax = false;  // record-hit passes t itself as tMax: it must come back bit-exact
   float tMax = 0;          // when exactTMax, or for a miss
   bool flagsEncoded = true;  // the construction took ray flags (not NV record-hit or record-miss)
+  // The implementation chose an outcome only a watertightness violation gives (RayOutcome::
+  // watertightnessViolations: a ray through a shared edge passing both triangles): conformant, since
+  // watertightness is a "should", but a QualityWarning, as the scene cases report it.
+  bool leak = false;
 };
 
 // The record-hit inputs of every ray: the reference's hit for rays with exactly one acceptable outcome
