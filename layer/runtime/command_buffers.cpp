@@ -145,21 +145,44 @@ VKAPI_ATTR void VKAPI_CALL CmdBindPipeline(VkCommandBuffer cb, VkPipelineBindPoi
   dev->vt.CmdBindPipeline(cb, bp, pipeline);
 }
 
+namespace {
+
+void noteBoundSets(DeviceData& dev, VkCommandBuffer cb, uint32_t first, uint32_t n, const VkDescriptorSet* sets) {
+  std::lock_guard lock(dev.mu);
+  CmdState* c = dev.cmd(cb);
+  if (!c) return;
+  if (c->rtSets.size() < first + n) c->rtSets.resize(first + n, VK_NULL_HANDLE);
+  for (uint32_t i = 0; i < n; ++i) {
+    c->rtSets[first + i] = sets[i];
+    c->rtPushed.erase(first + i);
+  }
+}
+
+constexpr VkShaderStageFlags kRtStages = VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_ANY_HIT_BIT_KHR |
+                                         VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR | VK_SHADER_STAGE_MISS_BIT_KHR |
+                                         VK_SHADER_STAGE_INTERSECTION_BIT_KHR | VK_SHADER_STAGE_CALLABLE_BIT_KHR;
+
+}  // namespace
+
 VKAPI_ATTR void VKAPI_CALL CmdBindDescriptorSets(VkCommandBuffer cb, VkPipelineBindPoint bp, VkPipelineLayout layout,
                                                  uint32_t first, uint32_t n, const VkDescriptorSet* sets,
                                                  uint32_t nd, const uint32_t* dyn) {
   DeviceData* dev = deviceOf(cb);
-  if (bp == VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR) {
-    std::lock_guard lock(dev->mu);
-    if (CmdState* c = dev->cmd(cb)) {
-      if (c->rtSets.size() < first + n) c->rtSets.resize(first + n, VK_NULL_HANDLE);
-      for (uint32_t i = 0; i < n; ++i) {
-        c->rtSets[first + i] = sets[i];
-        c->rtPushed.erase(first + i);
-      }
-    }
-  }
+  if (bp == VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR) noteBoundSets(*dev, cb, first, n, sets);
   dev->vt.CmdBindDescriptorSets(cb, bp, layout, first, n, sets, nd, dyn);
+}
+
+// maintenance6: the bind points are those of the stages (VkBindDescriptorSetsInfo::stageFlags).
+VKAPI_ATTR void VKAPI_CALL CmdBindDescriptorSets2(VkCommandBuffer cb, const VkBindDescriptorSetsInfo* info) {
+  DeviceData* dev = deviceOf(cb);
+  if (info->stageFlags & kRtStages) noteBoundSets(*dev, cb, info->firstSet, info->descriptorSetCount, info->pDescriptorSets);
+  dev->vt.CmdBindDescriptorSets2(cb, info);
+}
+
+VKAPI_ATTR void VKAPI_CALL CmdBindDescriptorSets2KHR(VkCommandBuffer cb, const VkBindDescriptorSetsInfo* info) {
+  DeviceData* dev = deviceOf(cb);
+  if (info->stageFlags & kRtStages) noteBoundSets(*dev, cb, info->firstSet, info->descriptorSetCount, info->pDescriptorSets);
+  dev->vt.CmdBindDescriptorSets2KHR(cb, info);
 }
 
 VKAPI_ATTR void VKAPI_CALL CmdExecuteCommands(VkCommandBuffer cb, uint32_t n, const VkCommandBuffer* secondaries) {

@@ -44,6 +44,7 @@ SER_DECL(void, CmdBuildAccelerationStructuresKHR, VkCommandBuffer, uint32_t, con
 SER_DECL(VkResult, BuildAccelerationStructuresKHR, VkDevice, VkDeferredOperationKHR, uint32_t, const VkAccelerationStructureBuildGeometryInfoKHR*, const VkAccelerationStructureBuildRangeInfoKHR* const*)
 SER_DECL(void, CmdCopyAccelerationStructureKHR, VkCommandBuffer, const VkCopyAccelerationStructureInfoKHR*)
 SER_DECL(VkResult, CopyAccelerationStructureKHR, VkDevice, VkDeferredOperationKHR, const VkCopyAccelerationStructureInfoKHR*)
+SER_DECL(void, CmdCopyMemoryToAccelerationStructureKHR, VkCommandBuffer, const VkCopyMemoryToAccelerationStructureInfoKHR*)
 SER_DECL(void, CmdBuildAccelerationStructuresIndirectKHR, VkCommandBuffer, uint32_t, const VkAccelerationStructureBuildGeometryInfoKHR*, const VkDeviceAddress*, const uint32_t*, const uint32_t* const*)
 // tracking_descriptors.cpp
 SER_DECL(VkResult, CreateDescriptorSetLayout, VkDevice, const VkDescriptorSetLayoutCreateInfo*, const VkAllocationCallbacks*, VkDescriptorSetLayout*)
@@ -63,6 +64,10 @@ SER_DECL(void, CmdPushDescriptorSetKHR, VkCommandBuffer, VkPipelineBindPoint, Vk
 SER_DECL(void, CmdPushDescriptorSet, VkCommandBuffer, VkPipelineBindPoint, VkPipelineLayout, uint32_t, uint32_t, const VkWriteDescriptorSet*)
 SER_DECL(void, CmdPushDescriptorSetWithTemplateKHR, VkCommandBuffer, VkDescriptorUpdateTemplate, VkPipelineLayout, uint32_t, const void*)
 SER_DECL(void, CmdPushDescriptorSetWithTemplate, VkCommandBuffer, VkDescriptorUpdateTemplate, VkPipelineLayout, uint32_t, const void*)
+SER_DECL(void, CmdPushDescriptorSet2, VkCommandBuffer, const VkPushDescriptorSetInfo*)
+SER_DECL(void, CmdPushDescriptorSet2KHR, VkCommandBuffer, const VkPushDescriptorSetInfo*)
+SER_DECL(void, CmdPushDescriptorSetWithTemplate2, VkCommandBuffer, const VkPushDescriptorSetWithTemplateInfo*)
+SER_DECL(void, CmdPushDescriptorSetWithTemplate2KHR, VkCommandBuffer, const VkPushDescriptorSetWithTemplateInfo*)
 // command_buffers.cpp
 SER_DECL(VkResult, CreateCommandPool, VkDevice, const VkCommandPoolCreateInfo*, const VkAllocationCallbacks*, VkCommandPool*)
 SER_DECL(void, DestroyCommandPool, VkDevice, VkCommandPool, const VkAllocationCallbacks*)
@@ -74,6 +79,8 @@ SER_DECL(VkResult, EndCommandBuffer, VkCommandBuffer)
 SER_DECL(VkResult, ResetCommandBuffer, VkCommandBuffer, VkCommandBufferResetFlags)
 SER_DECL(void, CmdBindPipeline, VkCommandBuffer, VkPipelineBindPoint, VkPipeline)
 SER_DECL(void, CmdBindDescriptorSets, VkCommandBuffer, VkPipelineBindPoint, VkPipelineLayout, uint32_t, uint32_t, const VkDescriptorSet*, uint32_t, const uint32_t*)
+SER_DECL(void, CmdBindDescriptorSets2, VkCommandBuffer, const VkBindDescriptorSetsInfo*)
+SER_DECL(void, CmdBindDescriptorSets2KHR, VkCommandBuffer, const VkBindDescriptorSetsInfo*)
 SER_DECL(void, CmdExecuteCommands, VkCommandBuffer, uint32_t, const VkCommandBuffer*)
 // trace_rays.cpp
 SER_DECL(void, CmdTraceRaysKHR, VkCommandBuffer, const VkStridedDeviceAddressRegionKHR*, const VkStridedDeviceAddressRegionKHR*, const VkStridedDeviceAddressRegionKHR*, const VkStridedDeviceAddressRegionKHR*, uint32_t, uint32_t, uint32_t)

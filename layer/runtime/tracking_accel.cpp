@@ -134,6 +134,20 @@ VKAPI_ATTR void VKAPI_CALL CmdBuildAccelerationStructuresIndirectKHR(
   dev->vt.CmdBuildAccelerationStructuresIndirectKHR(cb, n, infos, addrs, strides, maxCounts);
 }
 
+VKAPI_ATTR void VKAPI_CALL CmdCopyMemoryToAccelerationStructureKHR(VkCommandBuffer cb,
+                                                                   const VkCopyMemoryToAccelerationStructureInfoKHR* info) {
+  DeviceData* dev = deviceOf(cb);
+  {
+    std::lock_guard lock(dev->mu);
+    auto dst = dev->accels.find(info->dst);
+    CmdState* cmd = dev->cmd(cb);
+    // A deserialized TLAS's instances exist only inside the serialized blob: no copy can be taken.
+    if (cmd && dst != dev->accels.end() && dst->second.type == VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR)
+      cmd->fail("deserializing a top-level acceleration structure is not supported (its instances are unknown)");
+  }
+  dev->vt.CmdCopyMemoryToAccelerationStructureKHR(cb, info);
+}
+
 VKAPI_ATTR VkResult VKAPI_CALL BuildAccelerationStructuresKHR(
     VkDevice device, VkDeferredOperationKHR deferred, uint32_t n, const VkAccelerationStructureBuildGeometryInfoKHR* infos,
     const VkAccelerationStructureBuildRangeInfoKHR* const* ranges) {

@@ -305,4 +305,29 @@ VKAPI_ATTR void VKAPI_CALL CmdPushDescriptorSetWithTemplate(VkCommandBuffer cb, 
   deviceOf(cb)->vt.CmdPushDescriptorSetWithTemplate(cb, t, l, set, data);
 }
 
+// maintenance6 forms: the ray tracing bind point is meant when the stages include a ray tracing stage.
+constexpr VkShaderStageFlags kRtStages = VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_ANY_HIT_BIT_KHR |
+                                         VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR | VK_SHADER_STAGE_MISS_BIT_KHR |
+                                         VK_SHADER_STAGE_INTERSECTION_BIT_KHR | VK_SHADER_STAGE_CALLABLE_BIT_KHR;
+
+VKAPI_ATTR void VKAPI_CALL CmdPushDescriptorSet2(VkCommandBuffer cb, const VkPushDescriptorSetInfo* i) {
+  if (i->stageFlags & kRtStages)
+    pushSet(cb, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, i->layout, i->set, i->descriptorWriteCount, i->pDescriptorWrites);
+  deviceOf(cb)->vt.CmdPushDescriptorSet2(cb, i);
+}
+VKAPI_ATTR void VKAPI_CALL CmdPushDescriptorSet2KHR(VkCommandBuffer cb, const VkPushDescriptorSetInfo* i) {
+  if (i->stageFlags & kRtStages)
+    pushSet(cb, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, i->layout, i->set, i->descriptorWriteCount, i->pDescriptorWrites);
+  deviceOf(cb)->vt.CmdPushDescriptorSet2KHR(cb, i);
+}
+VKAPI_ATTR void VKAPI_CALL CmdPushDescriptorSetWithTemplate2(VkCommandBuffer cb, const VkPushDescriptorSetWithTemplateInfo* i) {
+  pushTemplate(cb, i->descriptorUpdateTemplate, i->layout, i->set, i->pData);
+  deviceOf(cb)->vt.CmdPushDescriptorSetWithTemplate2(cb, i);
+}
+VKAPI_ATTR void VKAPI_CALL CmdPushDescriptorSetWithTemplate2KHR(VkCommandBuffer cb,
+                                                                const VkPushDescriptorSetWithTemplateInfo* i) {
+  pushTemplate(cb, i->descriptorUpdateTemplate, i->layout, i->set, i->pData);
+  deviceOf(cb)->vt.CmdPushDescriptorSetWithTemplate2KHR(cb, i);
+}
+
 }  // namespace serlayer::rt
