@@ -62,7 +62,6 @@ Result runGetters(Session& session, const ProbeKey& key, const SceneData& d, con
   for (size_t i = 0; i < scene.rays.size(); ++i) {
     const HitObjectRecord& got = result.probes[i];
     const RayExpectation x = expectationFor(key, scene, i, (*d.rays)[i], inputs[i], got);
-    if (x.leak && leaks++ < 3) leakRays += (leakRays.empty() ? "" : ", ") + std::to_string(i);
     const bool ran = got.probed == 1;
     if (ran != x.probed && !(x.mayProbe && !x.probed)) {
       expect.mismatch(i, "probe", ran ? "the probe ran in a shader the ray must not reach"
@@ -70,6 +69,7 @@ Result runGetters(Session& session, const ProbeKey& key, const SceneData& d, con
       continue;
     }
     if (!ran) continue;
+    if (x.leak && leaks++ < 3) leakRays += (leakRays.empty() ? "" : ", ") + std::to_string(i);
     bool checked = false;
     for (const Getter* getter : getters) {
       if (!(getter->kinds & kindBit(x.kind)) || (getter->extOnly && key.dialect != Dialect::Ext)) continue;
