@@ -80,6 +80,17 @@ VKAPI_ATTR VkResult VKAPI_CALL TestGetSelector(VkDevice device, VkAccelerationSt
   return VK_SUCCESS;
 }
 
+// Which acceleration structure the layer believes a descriptor holds.
+VKAPI_ATTR VkResult VKAPI_CALL TestGetDescriptorAs(VkDevice device, VkDescriptorSet set, uint32_t binding,
+                                                   uint32_t element, VkAccelerationStructureKHR* as) {
+  DeviceData* dev = deviceOf(device);
+  std::lock_guard lock(dev->mu);
+  auto it = dev->sets.find(set);
+  if (it == dev->sets.end()) return VK_ERROR_UNKNOWN;
+  *as = it->second->get(binding, element);
+  return VK_SUCCESS;
+}
+
 }  // namespace
 
 PFN_vkVoidFunction testHook(const char* name) {
@@ -96,6 +107,8 @@ PFN_vkVoidFunction testHook(const char* name) {
     return reinterpret_cast<PFN_vkVoidFunction>(&TestMarkLowered);
   if (std::strcmp(name, "vkSerEmulationTestGetSelector") == 0)
     return reinterpret_cast<PFN_vkVoidFunction>(&TestGetSelector);
+  if (std::strcmp(name, "vkSerEmulationTestGetDescriptorAs") == 0)
+    return reinterpret_cast<PFN_vkVoidFunction>(&TestGetDescriptorAs);
   return nullptr;
 }
 
