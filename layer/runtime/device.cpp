@@ -38,14 +38,6 @@ bool nativeHas(InstanceData& inst, VkPhysicalDevice pd, const char* name) {
   return false;
 }
 
-// Whether a feature is on, from the feature struct of its own or the core struct that holds it.
-template <typename T, typename Core>
-bool featureOn(const void* chain, VkStructureType t, VkBool32 T::*m, VkStructureType coreType, VkBool32 Core::*cm) {
-  if (const T* s = findInChain<T>(chain, t); s && s->*m) return true;
-  if (const Core* c = findInChain<Core>(chain, coreType); c && c->*cm) return true;
-  return false;
-}
-
 void recordProperties(DeviceData& dev) {
   InstanceData& inst = *dev.instance;
   dev.rtProps = {VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_PIPELINE_PROPERTIES_KHR};
