@@ -113,6 +113,7 @@ std::string rewrite(DeviceData& dev, const VkRayTracingPipelineCreateInfoKHR& in
   out.ci.pGroups = out.groups.data();
 
   out.info.layout = in.layout;
+  if (!createPushLayout(dev, layout->second, out.info)) return "creating the layer's push constant layout failed";
   for (const AsBinding& b : low.asBindings) out.info.asBindings.push_back({b.set, b.binding, b.count, b.firstEntry});
   out.info.descriptorEntries = low.descriptorEntries;
   out.info.needsTlasList = low.needsTlasList;
@@ -121,6 +122,14 @@ std::string rewrite(DeviceData& dev, const VkRayTracingPipelineCreateInfoKHR& in
 }
 
 }  // namespace
+
+bool createPushLayout(DeviceData& dev, const LayoutInfo& layout, PipelineInfo& pipeline) {
+  VkPipelineLayoutCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  ci.pushConstantRangeCount = static_cast<uint32_t>(layout.ranges.size());
+  ci.pPushConstantRanges = layout.ranges.data();
+  pipeline.pushStages = layout.pushStages;
+  return dev.vt.CreatePipelineLayout(dev.device, &ci, nullptr, &pipeline.pushLayout) == VK_SUCCESS;
+}
 
 VKAPI_ATTR VkResult VKAPI_CALL CreatePipelineLayout(VkDevice device, const VkPipelineLayoutCreateInfo* ci,
                                                     const VkAllocationCallbacks* alloc, VkPipelineLayout* out) {
@@ -143,6 +152,7 @@ VKAPI_ATTR VkResult VKAPI_CALL CreatePipelineLayout(VkDevice device, const VkPip
   if (kRtStages & ~covered) ranges.push_back({kRtStages & ~covered, po, 8});
   for (const VkPushConstantRange& r : ranges)
     if (overlaps(r, po, 8)) info.pushStages |= r.stageFlags;
+  info.ranges = ranges;
   VkPipelineLayoutCreateInfo copy = *ci;
   copy.pushConstantRangeCount = static_cast<uint32_t>(ranges.size());
   copy.pPushConstantRanges = ranges.data();
@@ -215,8 +225,10 @@ VKAPI_ATTR VkResult VKAPI_CALL CreateRayTracingPipelinesKHR(VkDevice device, VkD
   auto failAll = [&](const std::string& message) {
     layerMessage(message);
     for (Rewritten* rw = nullptr; auto& p : rewritten)
-      if ((rw = p.get()))
+      if ((rw = p.get())) {
         for (VkShaderModule m : rw->modules) dev->vt.DestroyShaderModule(device, m, nullptr);
+        if (rw->info.pushLayout) dev->vt.DestroyPipelineLayout(device, rw->info.pushLayout, nullptr);
+      }
     for (uint32_t i = 0; i < count; ++i) out[i] = VK_NULL_HANDLE;
     return VK_ERROR_UNKNOWN;
   };
@@ -256,17 +268,24 @@ VKAPI_ATTR VkResult VKAPI_CALL CreateRayTracingPipelinesKHR(VkDevice device, VkD
     if (!rewritten[i]) continue;
     for (VkShaderModule m : rewritten[i]->modules) dev->vt.DestroyShaderModule(device, m, nullptr);
     if (out[i]) dev->pipelines[out[i]] = std::move(rewritten[i]->info);
+    else dev->vt.DestroyPipelineLayout(device, rewritten[i]->info.pushLayout, nullptr);
   }
   return r;
 }
 
 VKAPI_ATTR void VKAPI_CALL DestroyPipeline(VkDevice device, VkPipeline pipeline, const VkAllocationCallbacks* alloc) {
   DeviceData* dev = deviceOf(device);
+  VkPipelineLayout pushLayout = VK_NULL_HANDLE;
   {
     std::lock_guard lock(dev->mu);
-    dev->pipelines.erase(pipeline);
+    auto it = dev->pipelines.find(pipeline);
+    if (it != dev->pipelines.end()) {
+      pushLayout = it->second.pushLayout;
+      dev->pipelines.erase(it);
+    }
   }
   dev->vt.DestroyPipeline(device, pipeline, alloc);
+  if (pushLayout) dev->vt.DestroyPipelineLayout(device, pushLayout, nullptr);
 }
 
 }  // namespace serlayer::rt

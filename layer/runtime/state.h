@@ -62,18 +62,23 @@ struct SetContents {
 
 struct LayoutInfo {
   std::vector<SetLayoutPtr> setLayouts;
+  std::vector<VkPushConstantRange> ranges;  // as widened
   VkShaderStageFlags pushStages = 0;  // stages of the ranges covering [pushOffset, pushOffset + 8)
   bool conflict = false;              // an application range already used those bytes
 };
 
 struct PipelineInfo {
   VkPipelineLayout layout = VK_NULL_HANDLE;
+  // The layer's own layout for its push: no sets, the same ranges, so push-constant compatible with the
+  // pipeline's layout (spec "Pipeline Layout Compatibility") and alive even when the application destroys
+  // its layout after creating the pipeline. Destroyed with the pipeline.
+  VkPipelineLayout pushLayout = VK_NULL_HANDLE;
+  VkShaderStageFlags pushStages = 0;
   struct AsBinding { uint32_t set, binding, count, firstEntry; };
   std::vector<AsBinding> asBindings;
   uint32_t descriptorEntries = 0;
   bool needsTlasList = false;
   bool needsSelector = false;
-  std::vector<VkShaderModule> layerModules;  // destroyed with the pipeline
 };
 
 struct BufferInfo {
@@ -172,6 +177,9 @@ struct DeviceData {
   // Finds the buffer holding [address, address + size): false when no tracked buffer does.
   bool resolveAddress(VkDeviceAddress address, VkDeviceSize size, VkBuffer& buffer, VkDeviceSize& offset) const;
 };
+
+// With the device mutex held: fills pipeline.pushLayout/pushStages from the pipeline layout's record.
+bool createPushLayout(DeviceData& dev, const LayoutInfo& layout, PipelineInfo& pipeline);
 
 InstanceData* instanceOf(const void* dispatchable);
 DeviceData* deviceOf(const void* dispatchable);

@@ -18,6 +18,9 @@ void destroyDeviceState(DeviceData& dev) {
     for (auto& b : a.retired) destroyLayerBuffer(dev, *b);
   }
   dev.accels.clear();
+  for (auto& [h, p] : dev.pipelines)
+    if (p.pushLayout) dev.vt.DestroyPipelineLayout(dev.device, p.pushLayout, nullptr);
+  dev.pipelines.clear();
   destroySelector(dev);
   for (auto& [family, pool] : dev.layerPools)
     if (pool) dev.vt.DestroyCommandPool(dev.device, pool, nullptr);

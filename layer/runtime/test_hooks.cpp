@@ -59,9 +59,11 @@ VKAPI_ATTR VkResult VKAPI_CALL TestMarkLowered(VkDevice device, VkPipeline pipel
                                                uint32_t descriptorEntries, VkBool32 needsTlasList) {
   DeviceData* dev = deviceOf(device);
   std::lock_guard lock(dev->mu);
-  if (!dev->layouts.count(layout)) return VK_ERROR_UNKNOWN;
+  auto l = dev->layouts.find(layout);
+  if (l == dev->layouts.end()) return VK_ERROR_UNKNOWN;
   PipelineInfo info;
   info.layout = layout;
+  if (!createPushLayout(*dev, l->second, info)) return VK_ERROR_UNKNOWN;
   for (uint32_t i = 0; i < bindingCount; ++i)
     info.asBindings.push_back({bindings[4 * i], bindings[4 * i + 1], bindings[4 * i + 2], bindings[4 * i + 3]});
   info.descriptorEntries = descriptorEntries;

@@ -78,10 +78,9 @@ bool prepareDispatch(DeviceData& dev, VkCommandBuffer cb, CmdState& cmd, const P
     dev.vt.CmdFillBuffer(cb, side.buffer, side.offset, VkDeviceSize(slots) * 4, 0);  // every mode NONE
     fillBarriers(dev, cb, false);
   }
-  const auto& layout = dev.layouts.at(pi.layout);
   const uint32_t addr[2] = {static_cast<uint32_t>(info.address), static_cast<uint32_t>(info.address >> 32)};
   // VUID-vkCmdPushConstants-offset-01795: every stage whose range holds these bytes.
-  dev.vt.CmdPushConstants(cb, pi.layout, layout.pushStages, dev.pushOffset, 8, addr);
+  dev.vt.CmdPushConstants(cb, pi.pushLayout, pi.pushStages, dev.pushOffset, 8, addr);
   if (rec.needsSelector) dev.selector.wanted = std::max(dev.selector.wanted, selectorRecordsFor(rec.hitRecords));
   cmd.dispatches.push_back(std::move(rec));
   return true;

@@ -42,6 +42,10 @@ TEST_F(RuntimeSerPipeline, RecordMissGettersAfterLowering) {
   VkPipeline pipeline = createPipeline(layout, {{VK_SHADER_STAGE_RAYGEN_BIT_KHR, rgen}},
                                        {group(VK_RAY_TRACING_SHADER_GROUP_TYPE_GENERAL_KHR, 0)});
   ASSERT_NE(pipeline, VK_NULL_HANDLE) << "see stderr for the lowering's message";
+  // The application may destroy the pipeline's layout once the pipeline exists; it records with an
+  // identical one. The layer's push must not depend on the destroyed handle.
+  vkDestroyPipelineLayout(device, layout, nullptr);
+  ASSERT_EQ(vkCreatePipelineLayout(device, &plci, nullptr, &layout), VK_SUCCESS);
 
   constexpr uint32_t kRays = 8;
   HostBuffer out = createBuffer(kRays * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
