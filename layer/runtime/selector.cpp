@@ -192,6 +192,14 @@ VkResult ensureSelector(DeviceData& dev, VkQueue queue) {
   if (r != VK_SUCCESS) {
     if (tlas.as) dev.vt.DestroyAccelerationStructureKHR(dev.device, tlas.as, nullptr);
     destroyLayerBuffer(dev, tlas.buf);
+    if (needBlas) {
+      // Half-made BLASes would be taken as built by the next attempt.
+      if (s.triBlas) dev.vt.DestroyAccelerationStructureKHR(dev.device, s.triBlas, nullptr);
+      if (s.aabbBlas) dev.vt.DestroyAccelerationStructureKHR(dev.device, s.aabbBlas, nullptr);
+      destroyLayerBuffer(dev, s.triBlasBuf);
+      destroyLayerBuffer(dev, s.aabbBlasBuf);
+      s.triBlas = s.aabbBlas = VK_NULL_HANDLE;
+    }
     layerMessage("building the selector acceleration structure failed");
     return r;
   }
