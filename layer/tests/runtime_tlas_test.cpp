@@ -82,5 +82,35 @@ TEST_F(RuntimeTlas, BuildLeavesInstanceCopyAfterTheInstanceBufferIsFreed) {
   destroy(vb);
 }
 
+TEST_F(RuntimeTlas, ArrayOfPointersInstancesFailTheCommandBuffer) {
+  // Test that instance data the layer cannot copy on the device makes vkEndCommandBuffer fail rather
+  // than leave a silently wrong copy (DESIGN.md).
+  HostBuffer pointers = createBuffer(64, VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR);
+  std::memset(pointers.mapped, 0, 64);
+  VkAccelerationStructureGeometryKHR top{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
+  top.geometryType = VK_GEOMETRY_TYPE_INSTANCES_KHR;
+  top.geometry.instances = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_INSTANCES_DATA_KHR};
+  top.geometry.instances.arrayOfPointers = VK_TRUE;
+  top.geometry.instances.data.deviceAddress = pointers.address;
+  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  ai.commandPool = pool;
+  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  ai.commandBufferCount = 1;
+  VkCommandBuffer cb;
+  ASSERT_EQ(vkAllocateCommandBuffers(device, &ai, &cb), VK_SUCCESS);
+  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  vkBeginCommandBuffer(cb, &bi);
+  HostBuffer scratch;
+  Accel tlas = buildAccel(cb, top, VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR, 1, 0, scratch);
+  EXPECT_EQ(vkEndCommandBuffer(cb), VK_ERROR_UNKNOWN);
+  // The next recording starts clean.
+  vkBeginCommandBuffer(cb, &bi);
+  EXPECT_EQ(vkEndCommandBuffer(cb), VK_SUCCESS);
+  vkFreeCommandBuffers(device, pool, 1, &cb);
+  destroyAccel(tlas);
+  destroy(scratch);
+  destroy(pointers);
+}
+
 }  // namespace
 }  // namespace serlayer::test
