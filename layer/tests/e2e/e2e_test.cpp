@@ -297,10 +297,17 @@ TEST_F(E2E, NvRecordHitTakesTheInstanceFromTheTlas) {
   const auto w = run({"RECORD_HIT", true});
   for (uint32_t r = 0; r < 2; ++r) {
     expectTraced(w, r, false);
-    for (uint32_t k = 0; k < kPayloadWords; ++k)
-      if (k != kPFlags) {
-        EXPECT_EQ(at(w, r, kExecuted + k), at(w, r, kPlain + k)) << "ray " << r << ", word " << k;
+    for (uint32_t k = 0; k < kPayloadWords; ++k) {
+      if (k == kPFlags) continue;
+      // The object ray of a recorded hit is the layer's world-to-object transform of the world ray, not the
+      // driver's: equal as floats, not bit for bit (the sign of a zero is not kept unless the module asks,
+      // Vulkan "Precision and Operation of SPIR-V Instructions", SignedZeroInfNanPreserve).
+      if (k >= kPObjectOrigin && k < kPObjectOrigin + 3) {
+        EXPECT_NEAR(f(at(w, r, kExecuted + k)), f(at(w, r, kPlain + k)), 1e-5) << "ray " << r << ", word " << k;
+        continue;
       }
+      EXPECT_EQ(at(w, r, kExecuted + k), at(w, r, kPlain + k)) << "ray " << r << ", word " << k;
+    }
   }
   for (uint32_t r = 2; r < kRays; ++r) {  // the box hit and the miss record nothing
     EXPECT_EQ(at(w, r, kState), kEmpty);
