@@ -67,6 +67,6 @@ if(TARGET ser_framework)
   target_compile_definitions(layer_e2e_tests PRIVATE SER_E2E_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests/e2e/shaders")
   add_dependencies(layer_e2e_tests VkLayer_ser_emulation)
   gtest_discover_tests(layer_e2e_tests TEST_PREFIX "layer/e2e/" DISCOVERY_MODE PRE_TEST
-    PROPERTIES ENVIRONMENT "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json;VK_ADD_LAYER_PATH=${CMAKE_CURRENT_BINARY_DIR}")
+    PROPERTIES ENVIRONMENT "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json\\;VK_ADD_LAYER_PATH=${CMAKE_CURRENT_BINARY_DIR}")
 endif()
 # ==== END end-to-end programs ====
