@@ -82,7 +82,8 @@ class Ctx {
   SlotAccess slot(Emitter& e);
   uint32_t launchIndex(Emitter& e);
   uint32_t builtinVariable(uint32_t builtIn, uint32_t type);  // the module's Input built-in, or a new one
-  // The instance copy's word `word` of instance `instance` of AS entry `entry` (runtime values).
+  // The instance copy's word `word` of instance `instance` of AS entry `entry` (runtime values). Unguarded:
+  // read only where fnInstanceValid() said true.
   uint32_t instanceWord(Emitter& e, uint32_t info, uint32_t entry, uint32_t instance, uint32_t word);
 
   // Helper functions (helpers.cpp), made once per module.
@@ -95,6 +96,7 @@ class Ctx {
   uint32_t fnEndCapture();
   uint32_t fnRecordHit();
   uint32_t fnFindAs();
+  uint32_t fnInstanceValid();
   uint32_t fnRecordBufferHandle();
   uint32_t fnExecute(uint32_t payload);
   uint32_t fnFromQuery(uint32_t rayQueryPtrType);

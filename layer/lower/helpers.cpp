@@ -108,8 +108,15 @@ uint32_t Ctx::fnEndCapture() {
         [&] {
           uint32_t obj = e.call(ho(), fnLoadObject(), {});
           const uint32_t geom = e.extract(u, obj, {kMGeometry}), inst = e.extract(u, obj, {kMInstanceId});
-          // Vulkan "Shader Binding Table" hit-group indexing: instance offset + (offset & 0xF) + (stride & 0xF) * geometry.
-          const uint32_t instOff = e.band(instanceWord(e, s.info, entry, inst, 13), cu(0xFFFFFF));
+          // An instance the layer has no copy of (an address no TLAS matched) reads as SBT offset 0, not
+          // outside the copies.
+          const uint32_t offVar = f.localVar(u);
+          e.store(offVar, cu(0));
+          f.ifThen(e.call(b.tBool(), fnInstanceValid(), {entry, inst}),
+                   [&] { e.store(offVar, instanceWord(e, s.info, entry, inst, 13)); });
+          // Vulkan "Shader Binding Table" hit-group indexing:
+          // instance offset + (offset & 0xF) + (stride & 0xF) * geometry.
+          const uint32_t instOff = e.band(e.load(u, offVar), cu(0xFFFFFF));
           const uint32_t index = e.iadd(e.iadd(instOff, e.band(off, cu(0xF))), e.imul(e.band(stride, cu(0xF)), geom));
           obj = insert(e, obj, kMFlags, flags);
           obj = insert(e, obj, kMCull, cull);
@@ -139,31 +146,38 @@ uint32_t Ctx::fnRecordHit() {
                    given = f.param(5), off = f.param(6), stride = f.param(7), useGiven = f.param(8),
                    origin = f.param(9), tMin = f.param(10), dir = f.param(11), tMax = f.param(12),
                    attrs = f.param(13);
-    const uint32_t info = dispatchInfo(e);
-    // VkTransformMatrixKHR: 3 rows of 4 floats, row-major.
-    uint32_t m[3][4];
-    for (uint32_t r = 0; r < 3; ++r)
-      for (uint32_t c = 0; c < 4; ++c) m[r][c] = e.bitcast(f32t, instanceWord(e, info, entry, inst, 4 * r + c));
-    const uint32_t custom = e.band(instanceWord(e, info, entry, inst, 12), cu(0xFFFFFF));
-    const uint32_t instOff = e.band(instanceWord(e, info, entry, inst, 13), cu(0xFFFFFF));
-    const uint32_t computed = e.iadd(e.iadd(instOff, e.band(off, cu(0xF))), e.imul(e.band(stride, cu(0xF)), geom));
-    const uint32_t index = e.select(u, useGiven, given, computed);
-    std::vector<uint32_t> cols;
-    for (uint32_t c = 0; c < 4; ++c) cols.push_back(e.construct(v3, {m[0][c], m[1][c], m[2][c]}));
-    const uint32_t o2w = e.construct(mat43(), cols);
-    const uint32_t mat3 = b.tMat(v3, 3);
-    const uint32_t inv = e.glsl(mat3, GLSLstd450MatrixInverse, {e.construct(mat3, {cols[0], cols[1], cols[2]})});
-    auto mul = [&](uint32_t v) { return e.op(uint32_t(Op::OpMatrixTimesVector), v3, {inv, v}); };
-    // The affine inverse: [A^-1 | -A^-1 t].
-    const uint32_t t = e.op(uint32_t(Op::OpFNegate), v3, {mul(cols[3])});
-    const uint32_t w2o = e.construct(mat43(), {e.extract(v3, inv, {0}), e.extract(v3, inv, {1}),
-                                               e.extract(v3, inv, {2}), t});
-    const uint32_t objOrigin = e.op(uint32_t(Op::OpFAdd), v3, {mul(origin), t});
-    f.ret(makeObject(e, {{kMKind, cu(kKindHit)}, {kMSbt, index}, {kMTMin, tMin}, {kMTMax, tMax},
-                         {kMHitKind, hk}, {kMCustomIndex, custom}, {kMInstanceId, inst}, {kMGeometry, geom},
-                         {kMPrimitive, prim}, {kMWorldOrigin, origin}, {kMWorldDir, dir},
-                         {kMObjectOrigin, objOrigin}, {kMObjectDir, mul(dir)}, {kMObjectToWorld, o2w},
-                         {kMWorldToObject, w2o}, {kMAttributes, attrs}}));
+    const uint32_t result = f.localVar(ho());
+    // An instance the layer cannot read (no TLAS matched the address, or an index past the instance count,
+    // which the specification leaves undefined) records an empty object rather than reading outside the copy.
+    e.store(result, b.cNull(ho()));
+    f.ifThen(e.call(b.tBool(), fnInstanceValid(), {entry, inst}), [&] {
+      const uint32_t info = dispatchInfo(e);
+      // VkTransformMatrixKHR: 3 rows of 4 floats, row-major.
+      uint32_t m[3][4];
+      for (uint32_t r = 0; r < 3; ++r)
+        for (uint32_t c = 0; c < 4; ++c) m[r][c] = e.bitcast(f32t, instanceWord(e, info, entry, inst, 4 * r + c));
+      const uint32_t custom = e.band(instanceWord(e, info, entry, inst, 12), cu(0xFFFFFF));
+      const uint32_t instOff = e.band(instanceWord(e, info, entry, inst, 13), cu(0xFFFFFF));
+      const uint32_t computed = e.iadd(e.iadd(instOff, e.band(off, cu(0xF))), e.imul(e.band(stride, cu(0xF)), geom));
+      const uint32_t index = e.select(u, useGiven, given, computed);
+      std::vector<uint32_t> cols;
+      for (uint32_t c = 0; c < 4; ++c) cols.push_back(e.construct(v3, {m[0][c], m[1][c], m[2][c]}));
+      const uint32_t o2w = e.construct(mat43(), cols);
+      const uint32_t mat3 = b.tMat(v3, 3);
+      const uint32_t inv = e.glsl(mat3, GLSLstd450MatrixInverse, {e.construct(mat3, {cols[0], cols[1], cols[2]})});
+      auto mul = [&](uint32_t v) { return e.op(uint32_t(Op::OpMatrixTimesVector), v3, {inv, v}); };
+      // The affine inverse: [A^-1 | -A^-1 t].
+      const uint32_t t = e.op(uint32_t(Op::OpFNegate), v3, {mul(cols[3])});
+      const uint32_t w2o = e.construct(mat43(), {e.extract(v3, inv, {0}), e.extract(v3, inv, {1}),
+                                                 e.extract(v3, inv, {2}), t});
+      const uint32_t objOrigin = e.op(uint32_t(Op::OpFAdd), v3, {mul(origin), t});
+      e.store(result, makeObject(e, {{kMKind, cu(kKindHit)}, {kMSbt, index}, {kMTMin, tMin}, {kMTMax, tMax},
+                                     {kMHitKind, hk}, {kMCustomIndex, custom}, {kMInstanceId, inst},
+                                     {kMGeometry, geom}, {kMPrimitive, prim}, {kMWorldOrigin, origin},
+                                     {kMWorldDir, dir}, {kMObjectOrigin, objOrigin}, {kMObjectDir, mul(dir)},
+                                     {kMObjectToWorld, o2w}, {kMWorldToObject, w2o}, {kMAttributes, attrs}}));
+    });
+    f.ret(e.load(ho(), result));
     f.finish();
     return f.id();
   });
@@ -178,7 +192,7 @@ uint32_t Ctx::fnFindAs() {
     const uint32_t info = dispatchInfo(e);
     const uint32_t first = cu(plan.entries()), end = e.iadd(first, infoWord(e, info, 16));
     const uint32_t lo = e.extract(u, f.param(0), {0}), hi = e.extract(u, f.param(0), {1});
-    e.store(result, cu(0xFFFFFFFFu));  // not found: the runtime fails such command buffers (DESIGN.md)
+    e.store(result, cu(0xFFFFFFFFu));  // not found: ser_instance_valid rejects it, so nothing reads the entry
     e.store(i, first);
     f.loop([&] { return e.ult(e.load(u, i), end); },
            [&] {
@@ -190,6 +204,33 @@ uint32_t Ctx::fnFindAs() {
              e.store(i, e.iadd(e.load(u, i), cu(1)));
            });
     f.ret(e.load(u, result));
+    f.finish();
+    return f.id();
+  });
+}
+
+uint32_t Ctx::fnInstanceValid() {
+  return helper("instance_valid", [&] {
+    const uint32_t u = u32(), bl = b.tBool();
+    FunctionBuilder f(b, bl, {u, u}, "ser_instance_valid");
+    Emitter& e = f.e();
+    const uint32_t entry = f.param(0), instance = f.param(1);
+    const uint32_t result = f.localVar(bl);
+    e.store(result, b.cBool(false));
+    const uint32_t info = dispatchInfo(e);
+    // Entries past the descriptor entries exist only as the TLAS list (word 16 counts them); ser_find_as gives
+    // 0xFFFFFFFF for an address no TLAS matched.
+    const uint32_t limit = plan.needsList ? e.iadd(cu(plan.entries()), infoWord(e, info, 16)) : cu(plan.entries());
+    f.ifThen(e.ult(entry, limit), [&] {
+      const uint32_t at = e.iadd(cu(kDispatchInfoEntryWord), e.imul(entry, cu(kDispatchInfoEntryWords)));
+      const uint32_t count = loadWord(e, info, e.iadd(at, cu(4)), false);
+      const uint32_t lo = loadWord(e, info, e.iadd(at, cu(2)), false);
+      const uint32_t hi = loadWord(e, info, e.iadd(at, cu(3)), false);
+      const uint32_t hasCopy =
+          e.op(uint32_t(Op::OpINotEqual), bl, {e.op(uint32_t(Op::OpBitwiseOr), u, {lo, hi}), cu(0)});
+      e.store(result, e.op(uint32_t(Op::OpLogicalAnd), bl, {e.ult(instance, count), hasCopy}));
+    });
+    f.ret(e.load(bl, result));
     f.finish();
     return f.id();
   });

@@ -112,7 +112,7 @@ class E2E : public testing::Test {
     EXPECT_TRUE(errors.empty()) << errors.size() << " validation error(s), first: " << errors.front();
   }
 
-  // Runs the program once over the four rays and returns kRays * kWords words.
+  // Runs the program once over the four rays and returns kRays * kWords words (and the two of the TLAS address).
   std::vector<uint32_t> run(const ProgramOptions& o) {
     FeatureSet features{Feature::RayTracingPipeline, Feature::SerExt, Feature::SerNv, Feature::RayQuery};
     Device device(*info_, features);
@@ -159,8 +159,14 @@ class E2E : public testing::Test {
                {2, recordData(kHitRecordId[3])}, {4, recordData(kHitRecordId[4])}};
 
     SceneAccel accel(device, e2eScene());
-    Buffer out(device, kRays * kWords * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    Buffer out(device, (kRays * kWords + 2) * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     out.fill(0);
+    VkAccelerationStructureDeviceAddressInfoKHR addressInfo{
+        VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_DEVICE_ADDRESS_INFO_KHR};
+    addressInfo.accelerationStructure = accel.tlas();
+    const VkDeviceAddress tlasAddress = vkGetAccelerationStructureDeviceAddressKHR(device.handle(), &addressInfo);
+    const uint32_t addressWords[2] = {uint32_t(tlasAddress), uint32_t(tlasAddress >> 32)};
+    out.write(addressWords, sizeof addressWords, kRays * kWords * 4);
     DescriptorSet set(device, Bindings().accelerationStructure(0, accel.tlas()).storageBuffer(1, out));
     RtPipeline pipeline(device, desc, set.pipelineLayout());
     Sbt table(device, pipeline, sbt);
@@ -324,6 +330,23 @@ TEST_F(E2E, NvRecordHitWithIndexExecutesThatRecord) {
     EXPECT_EQ(at(w, r, kRecordId), kHitRecordId[3]);
     EXPECT_EQ(at(w, r, kExecuted + kPMarker), marker(kHitRecordId[3]));
     EXPECT_EQ(at(w, r, kExecuted + kPCustomIndex), at(w, r, kPlain + kPCustomIndex));
+  }
+}
+
+// The layer reads instance data only where it has it: an address no TLAS matches (ser_find_as gives no entry)
+// or an instance index past the TLAS's count records an empty object instead of reading outside the layer's
+// instance copies (both are undefined behaviour in SPV_NV_shader_invocation_reorder; the layer must not crash).
+TEST_F(E2E, NvRecordHitOfAnInstanceTheLayerCannotReadIsEmpty) {
+  const auto w = run({"RECORD_HIT_GUARDED", true});
+  // Ray 0: the TLAS named by its address is found in the TLAS list.
+  EXPECT_EQ(at(w, 0, kState), kHit);
+  EXPECT_EQ(at(w, 0, kCustomIndex), kCustomIndices[0]);
+  EXPECT_EQ(at(w, 0, kSbtIndex), 0u);
+  EXPECT_EQ(f(at(w, 0, kO2wTx)), 0.0f);
+  EXPECT_EQ(at(w, 0, kExecuted + kPMarker), marker(kHitRecordId[0]));
+  for (uint32_t r = 1; r < kRays; ++r) {
+    EXPECT_EQ(at(w, r, kState), kEmpty) << "ray " << r;
+    EXPECT_EQ(at(w, r, kExecuted + kPCalls), 0u) << "ray " << r;
   }
 }
 

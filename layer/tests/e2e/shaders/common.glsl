@@ -38,3 +38,4 @@ layout(shaderRecordEXT, std430) buffer Record { uint id; } shaderRecord;
 layout(buffer_reference, std430) readonly buffer RecordRef { uint id; };
 
 const uint kWords = 80;  // per ray
+const uint kRays = 4;    // after the rays' words: the TLAS's device address (uvec2), written by the host
