@@ -36,9 +36,9 @@ check "device lost: recorded as Crash" "$tmp/faults.jsonl" \
   '"message":"device lost: vkQueueSubmit returned VK_ERROR_DEVICE_LOST \(fault injection\)","name":"ser.nv.query.feature.device_creation".*"status":"Crash"'
 if diff <(names "$tmp/faults.json") "$tmp/selected" > "$tmp/diff"; then ok "faults: the report holds every case once"
 else bad "faults: the report's cases differ from the selection"; cat "$tmp/diff"; fi
-check "faults: the others ran (NotSupported after the device loss)" "$tmp/faults.jsonl" \
-  '"name":"ser.nv.query.property.reordering_hint".*"status":"NotSupported"'
-check "faults: summary counts" "$tmp/faults.out" '^0 passed, 3 failed, [0-9]+ skipped$'
+check "faults: the others ran (a fresh child after the device loss; SER emulated on lavapipe)" "$tmp/faults.jsonl" \
+  '"name":"ser.nv.query.property.reordering_hint".*"status":"Pass"'
+check "faults: summary counts" "$tmp/faults.out" '^[0-9]+ passed, 3 failed, [0-9]+ skipped$'
 check "faults: new failures listed" "$tmp/faults.out" '^  ser.ext.query.extension.spec_version: Timeout \(baseline: no failure\)$'
 
 # --- kill the runner mid-run, then resume -----------------------------------------------------------
