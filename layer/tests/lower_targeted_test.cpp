@@ -160,6 +160,62 @@ void expectRefused(const std::string& body, const std::string& opcode, const std
   }
 }
 
+// A raygen that traces with an application push-constant block of `members` (types declared in `types`,
+// member decorations in `decorations`, %Pc the block).
+std::string withPushConstants(const std::string& members, const std::string& types, const std::string& decorations) {
+  std::string text = raygen("%b = OpLoad %as %tlas1\nOpHitObjectTraceRayEXT %h %b %u0 %uFF %u0 %u0 %u0 %orig %f0 %dir %f1 %pay\n",
+                            types + "%Pc = OpTypeStruct " + members + "\n%pPc = OpTypePointer PushConstant %Pc\n"
+                                    "%pc = OpVariable %pPc PushConstant\n");
+  text.insert(text.find("%void = OpTypeVoid"), "OpDecorate %Pc Block\n" + decorations);
+  return text;
+}
+
+bool pushConstantsRefused(const std::string& members, const std::string& types, const std::string& decorations) {
+  try {
+    const PipelineLowering out = lowerOne(assemble(withPushConstants(members, types, decorations)));
+    EXPECT_EQ(testutil::validate(out.stages[0]), "") << testutil::disassemble(out.stages[0]);
+    return false;
+  } catch (const LoweringError& e) {
+    EXPECT_NE(std::string(e.what()).find("push constants"), std::string::npos) << e.what();
+    return true;
+  }
+}
+
+// The layer's 8 bytes are [248, 256) (kOptions): an application member overlaps them by its byte range, not only
+// by its offset.
+TEST(LowerTargeted, PushConstantOverlapIsCheckedByByteRange) {
+  const std::string v4 = "%v4 = OpTypeVector %float 4\n";
+  // A vec4 ending at 248: fits.
+  EXPECT_FALSE(pushConstantsRefused("%v4", v4, "OpMemberDecorate %Pc 0 Offset 232\n"));
+  // A vec4 at 240 ends at 256: its offset is below 248, its bytes are not.
+  EXPECT_TRUE(pushConstantsRefused("%v4", v4, "OpMemberDecorate %Pc 0 Offset 240\n"));
+  // A float at 248 (the old offset check's case too).
+  EXPECT_TRUE(pushConstantsRefused("%float", "", "OpMemberDecorate %Pc 0 Offset 248\n"));
+  // Arrays: 2 vec4 of stride 16 from 216 end at 248; stride 20 ends at 252.
+  const std::string arr = v4 + "%arr = OpTypeArray %v4 %u2\n";
+  EXPECT_FALSE(pushConstantsRefused("%float %arr", arr,
+                                    "OpDecorate %arr ArrayStride 16\nOpMemberDecorate %Pc 0 Offset 0\n"
+                                    "OpMemberDecorate %Pc 1 Offset 216\n"));
+  EXPECT_TRUE(pushConstantsRefused("%float %arr", arr,
+                                   "OpDecorate %arr ArrayStride 20\nOpMemberDecorate %Pc 0 Offset 0\n"
+                                   "OpMemberDecorate %Pc 1 Offset 216\n"));
+  // A column-major mat4 (stride 16) at 192 ends at 256; row-major mat2x3 (2 columns of vec3, 3 rows of stride
+  // 16) at 208 ends at 208 + 2 * 16 + 8 = 248.
+  const std::string m4 = v4 + "%m4 = OpTypeMatrix %v4 4\n";
+  EXPECT_TRUE(pushConstantsRefused("%m4", m4,
+                                   "OpMemberDecorate %Pc 0 Offset 192\nOpMemberDecorate %Pc 0 ColMajor\n"
+                                   "OpMemberDecorate %Pc 0 MatrixStride 16\n"));
+  const std::string m23 = "%m23 = OpTypeMatrix %v3 2\n";
+  EXPECT_FALSE(pushConstantsRefused("%m23", m23,
+                                    "OpMemberDecorate %Pc 0 Offset 208\nOpMemberDecorate %Pc 0 RowMajor\n"
+                                    "OpMemberDecorate %Pc 0 MatrixStride 16\n"));
+  // A nested struct: its last member's end counts.
+  const std::string inner = v4 + "%In = OpTypeStruct %float %v4\n";
+  EXPECT_TRUE(pushConstantsRefused("%In", inner,
+                                   "OpMemberDecorate %In 0 Offset 0\nOpMemberDecorate %In 1 Offset 16\n"
+                                   "OpMemberDecorate %Pc 0 Offset 224\n"));
+}
+
 TEST(LowerTargeted, MotionFormsAreRefusedByName) {
   expectRefused("%b = OpLoad %as %tlas1\nOpHitObjectTraceRayMotionEXT %h %b %u0 %uFF %u0 %u0 %u0 %orig %f0 %dir %f1 %f0 %pay\n",
                 "OpHitObjectTraceRayMotionEXT");
