@@ -5,6 +5,7 @@
 #include <vulkan/utility/vk_safe_struct.hpp>
 
 #include "lower/lower.h"
+#include "runtime/stats.h"
 #include "runtime/intercepts.h"
 #include "runtime/pnext.h"
 #include "runtime/state.h"
@@ -246,7 +247,9 @@ VKAPI_ATTR VkResult VKAPI_CALL CreateRayTracingPipelinesKHR(VkDevice device, VkD
       }
       if (!allKnown) continue;  // nothing the layer can inspect: the driver decides
       try {
+        const StatsTimer lowering;
         PipelineLowering low = lowerPipeline(stages, {dev->pushOffset, dev->positionFetch});
+        if (low.usesSer) stats().loweringSeconds += lowering.seconds();
         if (!low.usesSer) continue;  // untouched
         rewritten[i] = std::make_unique<Rewritten>();
         std::string why = rewrite(*dev, cis[i], low, *rewritten[i]);
@@ -260,8 +263,14 @@ VKAPI_ATTR VkResult VKAPI_CALL CreateRayTracingPipelinesKHR(VkDevice device, VkD
   }
   // A lowered pipeline is created synchronously: VK_OPERATION_NOT_DEFERRED_KHR tells the application the
   // deferred operation did not take it (spec: vkCreateRayTracingPipelinesKHR return codes).
+  const StatsTimer driver;
   VkResult r = dev->vt.CreateRayTracingPipelinesKHR(device, anyLowered ? VK_NULL_HANDLE : deferred, cache, count,
                                                     infos.data(), alloc, out);
+  if (statsEnabled()) {
+    std::lock_guard lock(dev->mu);
+    (anyLowered ? stats().loweredDriverSeconds : stats().plainDriverSeconds) += driver.seconds();
+    (anyLowered ? stats().loweredPipelines : stats().plainPipelines) += count;
+  }
   if (anyLowered && deferred && r == VK_SUCCESS) r = VK_OPERATION_NOT_DEFERRED_KHR;
   std::lock_guard lock(dev->mu);
   for (uint32_t i = 0; i < count; ++i) {

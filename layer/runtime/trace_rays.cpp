@@ -5,6 +5,7 @@
 
 #include "runtime/intercepts.h"
 #include "runtime/state.h"
+#include "runtime/stats.h"
 
 namespace serlayer::rt {
 
@@ -103,7 +104,10 @@ VKAPI_ATTR void VKAPI_CALL CmdTraceRaysKHR(VkCommandBuffer cb, const VkStridedDe
   {
     std::lock_guard lock(dev->mu);
     CmdState* cmd = dev->cmd(cb);
-    if (const PipelineInfo* pi = lowered(*dev, cmd)) prepareDispatch(*dev, cb, *cmd, *pi, *miss, *hit, w, h, d);
+    if (const PipelineInfo* pi = lowered(*dev, cmd)) {
+      prepareDispatch(*dev, cb, *cmd, *pi, *miss, *hit, w, h, d);
+      if (statsEnabled()) ++stats().dispatches;
+    }
   }
   dev->vt.CmdTraceRaysKHR(cb, raygen, miss, hit, callable, w, h, d);
 }
