@@ -1,10 +1,13 @@
 // Every SER module of the suite, lowered as the pipeline it belongs to, passes spirv-val and holds no SER
-// capability, extension or opcode afterwards.
+// capability, extension or opcode afterwards: the probes and reorder shapes, and the pipelines of the other
+// SER families (procedural attributes, triangle vertex positions, SBT record index, trace payload, activity).
 #include <gtest/gtest.h>
 
 #include <spirv/unified1/spirv.hpp11>
 
+#include "framework/ser/activity.h"
 #include "framework/ser/reorder.h"
+#include "framework/ser/row_pipelines.h"
 #include "layer/lower/lower.h"
 #include "layer/spirv/module.h"
 #include "layer/tests/spirv_test_util.h"
@@ -40,9 +43,14 @@ std::string serLeftovers(const std::vector<uint32_t>& words) {
   return left;
 }
 
-void expectLowersCleanly(const std::vector<testutil::StageModule>& modules, const std::string& name) {
+void expectLowersCleanly(const std::vector<testutil::StageModule>& modules, const std::string& name,
+                         const LoweringOptions& options = kOptions) {
   PipelineLowering out;
-  ASSERT_NO_THROW(out = lowerPipeline(stagesOf(modules), kOptions)) << name;
+  try {
+    out = lowerPipeline(stagesOf(modules), options);
+  } catch (const std::exception& e) {
+    FAIL() << name << ": " << e.what();
+  }
   ASSERT_TRUE(out.usesSer) << name;
   ASSERT_EQ(out.stages.size(), modules.size());
   for (size_t i = 0; i < modules.size(); ++i) {
@@ -67,6 +75,64 @@ TEST(LowerReorder, EveryShapeInBothDialectsValidatesWithoutSer) {
       for (bool wide : {false, true}) {
         const ReorderKey key{d, shape, wide};
         expectLowersCleanly(testutil::compileShaders({reorderShader(key)}), key.name());
+      }
+}
+
+// The row-scene families' pipelines (framework/ser/row_pipelines.h) in the dialects their cases run.
+TEST(LowerSuitePipelines, ProceduralAttributesInBothDialects) {
+  using namespace ser;
+  for (Dialect d : {Dialect::Ext, Dialect::Nv})
+    for (const AttributeType& t : attributeTypes()) {
+      const RowPipeline p = attributePipeline(d, t);
+      expectLowersCleanly(testutil::compileShaders(p.shaders()), p.name);
+    }
+}
+
+TEST(LowerSuitePipelines, TriangleVertexPositionsExt) {
+  // The getter is lowered only where the device has position fetch (ser_positions.cpp enables it).
+  const ser::RowPipeline p = ser::positionsPipeline(ser::Dialect::Ext);
+  expectLowersCleanly(testutil::compileShaders(p.shaders()), p.name, LoweringOptions{248, true});
+}
+
+TEST(LowerSuitePipelines, SbtRecordIndexInBothDialects) {
+  for (ser::Dialect d : {ser::Dialect::Ext, ser::Dialect::Nv}) {
+    const ser::RowPipeline p = ser::sbtIndexPipeline(d);
+    expectLowersCleanly(testutil::compileShaders(p.shaders()), p.name);
+  }
+}
+
+TEST(LowerSuitePipelines, TracePayloadInBothDialects) {
+  for (ser::Dialect d : {ser::Dialect::Ext, ser::Dialect::Nv}) {
+    const ser::RowPipeline p = ser::tracePayloadPipeline(d);
+    expectLowersCleanly(testutil::compileShaders(p.shaders()), p.name);
+  }
+}
+
+// The core twins use no SER: the lowering hands them back unchanged.
+TEST(LowerSuitePipelines, CoreTwinsAreLeftAlone) {
+  using namespace ser;
+  std::vector<RowPipeline> core = {positionsPipeline(std::nullopt), tracePayloadPipeline(std::nullopt),
+                                   attributePipeline(std::nullopt, attributeTypes().front())};
+  for (const RowPipeline& p : core) {
+    const auto modules = testutil::compileShaders(p.shaders());
+    const PipelineLowering out = lowerPipeline(stagesOf(modules), LoweringOptions{248, true});
+    EXPECT_FALSE(out.usesSer) << p.name;
+    ASSERT_EQ(out.stages.size(), modules.size());
+    for (size_t i = 0; i < modules.size(); ++i) EXPECT_EQ(out.stages[i], modules[i].second) << p.name;
+  }
+}
+
+// The activity pipeline (cases/ser_activity.cpp, bench/): raygen, miss and one closest-hit per material, in
+// every SER mode, recording on and off.
+TEST(LowerSuitePipelines, ActivityInEveryModeAndDialect) {
+  using namespace ser;
+  for (Dialect d : {Dialect::Ext, Dialect::Nv})
+    for (ActivityMode mode : {ActivityMode::HitObject, ActivityMode::HitObjectHint, ActivityMode::HintOnly})
+      for (bool record : {false, true}) {
+        std::vector<ProbeShader> shaders;
+        for (const ActivityShader& s : activityShaders(d, mode, record)) shaders.push_back({s.stage, s.file, s.subs});
+        expectLowersCleanly(testutil::compileShaders(shaders), std::string("activity.") + dialectName(d) + "." +
+                                                               activityModeName(mode) + (record ? ".record" : ""));
       }
 }
 
