@@ -13,7 +13,7 @@ std::vector<std::string> loadPatterns(const std::string& path) {
   for (const TextLine& line : readListFile(path)) {
     if (!isCasePattern(line.text))
       throwInputError(path, line.number,
-                      "'" + line.text + "' is not a case name pattern (letters, digits, '_', '.', '*', '?')");
+                      "'" + printable(line.text) + "' is not a case name pattern (letters, digits, '_', '.', '*', '?')");
     patterns.push_back(line.text);
   }
   return patterns;
@@ -29,23 +29,25 @@ bool matchesAny(const std::vector<std::string>& patterns, const std::string& nam
 
 Baseline Baseline::load(const std::string& failsPath, const std::string& flakesPath, const std::string& skipsPath) {
   Baseline b;
+  b.failsPath_ = failsPath;
   if (!failsPath.empty()) {
     std::map<std::string, size_t> firstLine;
     for (const TextLine& line : readListFile(failsPath)) {
       const size_t comma = line.text.find(',');
       if (comma == std::string::npos)
-        throwInputError(failsPath, line.number, "expected 'case.name,Status', got '" + line.text + "'");
+        throwInputError(failsPath, line.number, "expected 'case.name,Status', got '" + printable(line.text) + "'");
       const std::string name = line.text.substr(0, comma), status = line.text.substr(comma + 1);
       if (!isCasePattern(name) || name.find_first_of("*?") != std::string::npos)
-        throwInputError(failsPath, line.number, "'" + name + "' is not a case name");
+        throwInputError(failsPath, line.number, "'" + printable(name) + "' is not a case name");
       const auto parsed = parseStatus(status);
       if (!parsed || !isFailure(*parsed))
         throwInputError(failsPath, line.number,
-                        "'" + status + "' is not a failing status (Fail, Crash, Timeout)");
+                        "'" + printable(status) + "' is not a failing status (Fail, Crash, Timeout)");
       if (auto [it, added] = firstLine.emplace(name, line.number); !added)
         throwInputError(failsPath, line.number, name + " is listed twice (first on line " +
                                                     std::to_string(it->second) + ")");
       b.fails_[name] = *parsed;
+      b.failLines_.push_back({line.number, name});
     }
   }
   b.flakes_ = loadPatterns(flakesPath);

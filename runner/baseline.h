@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "framework/core/status.h"
+#include "runner/input_error.h"
 #include "runner/record.h"
 
 namespace ser {
@@ -25,11 +26,16 @@ class Baseline {
   bool knownFlake(const std::string& name) const;
   bool skipped(const std::string& name) const;
   bool empty() const { return fails_.empty() && flakes_.empty() && skips_.empty(); }
+  // The fails file's names with their lines, in file order (to warn about names that are no case).
+  const std::vector<TextLine>& failLines() const { return failLines_; }
+  const std::string& failsPath() const { return failsPath_; }
 
  private:
   std::map<std::string, Status> fails_;
   std::vector<std::string> flakes_;
   std::vector<std::string> skips_;
+  std::vector<TextLine> failLines_;
+  std::string failsPath_;
 };
 
 enum class Verdict {

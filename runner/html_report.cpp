@@ -46,6 +46,11 @@ std::string htmlReport(const Report& report, const Baseline* baseline) {
     out << "<tr class=\"" << statusName(s) << "\"><td>" << statusName(s) << "</td><td>" << report.count(s)
         << "</td></tr>\n";
   out << "<tr><td>total</td><td>" << report.records().size() << "</td></tr></table>\n";
+  if (!report.incomplete().empty()) {
+    out << "<h2 class=\"Crash\">The results are incomplete</h2><ul>";
+    for (const auto& reason : report.incomplete()) out << "<li>" << xmlEscape(reason) << "</li>";
+    out << "</ul>\n";
+  }
   if (baseline) {
     std::ostringstream verdicts;
     report.printVerdicts(verdicts, *baseline);
@@ -73,9 +78,7 @@ std::string htmlReport(const Report& report, const Baseline* baseline) {
 bool writeHtml(const std::string& dir, const Report& report, const Baseline* baseline) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  std::ofstream out(std::filesystem::path(dir) / "index.html");
-  out << htmlReport(report, baseline);
-  return static_cast<bool>(out);
+  return writeTextFile((std::filesystem::path(dir) / "index.html").string(), htmlReport(report, baseline));
 }
 
 }  // namespace ser

@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace ser {
@@ -23,6 +24,12 @@ struct TextLine {
 // The lines of a list file (caselist, fails, flakes, skips): blank lines and '#' comments are left out.
 // Throws InputError when the file cannot be read.
 std::vector<TextLine> readListFile(const std::string& path);
+
+// Throws InputError "FILE: is a directory" when `path` names one (an ifstream would read it as empty).
+void rejectDirectory(const std::string& path);
+
+// `text` fit for a message: control and non-ASCII bytes as \xNN, cut to `limit` characters.
+std::string printable(std::string_view text, size_t limit = 120);
 
 // Whether `pattern` is a case name pattern: letters, digits, '_', '.', and the wildcards '*' and '?'.
 bool isCasePattern(const std::string& pattern);

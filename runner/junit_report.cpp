@@ -48,7 +48,10 @@ std::string junitXml(const Report& report, const Baseline* baseline) {
             << "\"/></properties>\n";
     const Status s = r.result.status;
     const std::string message = std::string(statusName(s)) + (r.result.message.empty() ? "" : ": " + r.result.message);
-    const Verdict v = baseline ? judge(*baseline, r) : (isFailure(s) ? Verdict::NewFailure : Verdict::Expected);
+    // No baseline given is an empty one, as the verdicts and the exit status take it: a case whose retry
+    // disagreed is a flake there too, not a failure.
+    static const Baseline kNone;
+    const Verdict v = judge(baseline ? *baseline : kNone, r);
     if (isFailure(s) && v != Verdict::NewFailure) {
       ++skipped;
       cases << "      <skipped message=\"" << xmlEscape(std::string(verdictName(v)) + ": " + message) << "\"/>\n";
@@ -69,20 +72,29 @@ std::string junitXml(const Report& report, const Baseline* baseline) {
     if (!r.output.empty()) cases << "      <system-out>" << xmlEscape(r.output) << "</system-out>\n";
     cases << "    </testcase>\n";
   }
+  size_t tests = report.records().size();
+  if (!report.incomplete().empty()) {
+    // A run that lost cases is never green: one error case says what is missing.
+    std::string why;
+    for (const auto& reason : report.incomplete()) why += (why.empty() ? "" : "; ") + reason;
+    ++errors;
+    ++tests;
+    cases << "    <testcase classname=\"ser-suite\" name=\"run_complete\" time=\"0.000\">\n"
+          << "      <error message=\"" << xmlEscape("the results are incomplete: " + why) << "\"/>\n"
+          << "    </testcase>\n";
+  }
   std::ostringstream out;
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      << "<testsuites tests=\"" << report.records().size() << "\" failures=\"" << failures << "\" errors=\"" << errors
+      << "<testsuites tests=\"" << tests << "\" failures=\"" << failures << "\" errors=\"" << errors
       << "\" skipped=\"" << skipped << "\" time=\"" << seconds(total) << "\">\n"
-      << "  <testsuite name=\"ser-suite\" tests=\"" << report.records().size() << "\" failures=\"" << failures
+      << "  <testsuite name=\"ser-suite\" tests=\"" << tests << "\" failures=\"" << failures
       << "\" errors=\"" << errors << "\" skipped=\"" << skipped << "\" time=\"" << seconds(total) << "\">\n"
       << cases.str() << "  </testsuite>\n</testsuites>\n";
   return out.str();
 }
 
 bool writeJunit(const std::string& path, const Report& report, const Baseline* baseline) {
-  std::ofstream out(path);
-  out << junitXml(report, baseline);
-  return static_cast<bool>(out);
+  return writeTextFile(path, junitXml(report, baseline));
 }
 
 }  // namespace ser

@@ -8,7 +8,14 @@
 //     with results files, resume, retries and baselines (isolated_run.h);
 //   --merge FILE...: the results files of shards made into one report.
 // The child mode (--child NAME...) is internal: the isolating parent starts it.
+#include <sys/stat.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <functional>
 
 #include <cstdio>
 #include <cstdlib>
@@ -42,24 +49,48 @@ struct Outputs {
   std::string json, junit, html;
 };
 
+// Writes every report, each checked after close. Returns whether all were written (else it said which not).
+bool writeOutputs(const ser::Report& report, const ser::Baseline* b, const Outputs& outputs) {
+  for (const auto& [path, write] :
+       {std::pair<std::string, std::function<bool()>>{outputs.json, [&] { return report.writeJson(outputs.json, b); }},
+        std::pair<std::string, std::function<bool()>>{outputs.junit, [&] { return ser::writeJunit(outputs.junit, report, b); }},
+        std::pair<std::string, std::function<bool()>>{outputs.html, [&] { return ser::writeHtml(outputs.html, report, b); }}}) {
+    if (path.empty()) continue;
+    errno = 0;
+    if (!write()) {
+      std::cerr << "ser-suite: error: cannot write " << path << (errno ? std::string(": ") + std::strerror(errno) : "")
+                << "\n";
+      return false;
+    }
+  }
+  return true;
+}
+
 // Prints the summary (and, unless the single-process mode, the verdicts against the baseline), writes
 // the reports and returns the exit status: 0 exactly when the results match the baseline (no baseline:
-// nothing failed, flakes aside).
+// nothing failed, flakes aside) and are complete; `incompleteCode` when cases are missing.
 int finish(ser::Report& report, const ser::Baseline& baseline, bool baselineGiven, bool verdicts,
-           const Outputs& outputs) {
+           const Outputs& outputs, int incompleteCode) {
   report.sortByName();
   report.printSummary(std::cout);
   const bool matches = verdicts ? report.printVerdicts(std::cout, baseline) : !report.anyFailure();
   std::cout.flush();
-  const ser::Baseline* b = baselineGiven ? &baseline : nullptr;
-  for (const auto& [path, ok] : {std::pair{outputs.json, outputs.json.empty() || report.writeJson(outputs.json, b)},
-                                 std::pair{outputs.junit, outputs.junit.empty() || ser::writeJunit(outputs.junit, report, b)},
-                                 std::pair{outputs.html, outputs.html.empty() || ser::writeHtml(outputs.html, report, b)}})
-    if (!ok) {
-      std::cerr << "ser-suite: error: cannot write " << path << "\n";
-      return ser::kExitBadInput;
-    }
+  if (!writeOutputs(report, baselineGiven ? &baseline : nullptr, outputs)) return ser::kExitBadInput;
+  if (!report.incomplete().empty()) return incompleteCode;
   return matches ? ser::kExitOk : ser::kExitFailures;
+}
+
+// The identity of a path for "is this output also an input": device and inode of an existing regular
+// file, else its absolute, normalised name. Empty for what may be named twice (devices, pipes: /dev/null).
+std::string pathIdentity(const std::string& path) {
+  struct stat st {};
+  if (stat(path.c_str(), &st) == 0) {
+    if (!S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode)) return "";
+    return std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino);
+  }
+  std::error_code ec;
+  const auto p = std::filesystem::weakly_canonical(std::filesystem::absolute(path, ec), ec);
+  return "path:" + p.string();
 }
 
 class PrintingSink : public ser::CaseSink {
@@ -126,8 +157,18 @@ int main(int argc, char** argv) {
   isolation->add_option("--resume", resume, "continue the run whose results FILE holds, appending to it")
       ->type_name("FILE");
   isolation->add_option("--jobs", jobs, "child processes at once (default 1)")->check(CLI::Range(1u, 256u));
-  isolation->add_option("--timeout", timeout, "seconds without progress before a case is a Timeout (default 60)")
-      ->check(CLI::PositiveNumber);
+  isolation->add_option("--timeout", timeout, "seconds without progress before a case is a Timeout (default 60, at most 86400)")
+      ->check(CLI::PositiveNumber)
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            // CLI11's checks let NaN through (every comparison with it is false), and a day is plenty.
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            if (end == text.c_str() || *end || !std::isfinite(v) || v <= 0 || v > 86400)
+              return "Value " + text + " is not a number of seconds in (0, 86400]";
+            return "";
+          },
+          "SECONDS"));
   isolation->add_option("--batch-size", batchSize, "cases per child process (default 500)")->check(CLI::Range(1, 100000));
   isolation->add_option("--retries", retries, "times a new failure is run again to tell a flake (default 1)")
       ->check(CLI::Range(0, 10));
@@ -156,6 +197,31 @@ int main(int argc, char** argv) {
     return ser::kExitUsage;
   }
   isolate = isolate || isolation->count_all() > 0;
+  if (!child) {
+    // An output never replaces an input or another output (--results X --json X, --caselist F --json F).
+    struct Use {
+      std::string flag, path;
+      bool output;
+    };
+    std::vector<Use> uses;
+    for (const auto& c : caselists) uses.push_back({"--caselist", c, false});
+    for (const auto& m : merge) uses.push_back({"--merge", m, false});
+    for (const auto& [flag, path] : {std::pair{"--fails", fails}, std::pair{"--flakes", flakes}, std::pair{"--skips", skips}})
+      if (!path.empty()) uses.push_back({flag, path, false});
+    for (const auto& [flag, path] : {std::pair{"--results", results}, std::pair{"--resume", resume},
+                                     std::pair{"--json", outputs.json}, std::pair{"--junit", outputs.junit}})
+      if (!path.empty()) uses.push_back({flag, path, true});
+    if (!outputs.html.empty()) uses.push_back({"--html", outputs.html + "/index.html", true});
+    for (size_t i = 0; i < uses.size(); ++i)
+      for (size_t j = 0; j < i; ++j) {
+        if (!uses[i].output && !uses[j].output) continue;
+        const std::string a = pathIdentity(uses[i].path), b = pathIdentity(uses[j].path);
+        if (a.empty() || a != b) continue;
+        std::cerr << "ser-suite: " << uses[i].flag << " " << uses[i].path << " is the file of " << uses[j].flag << " "
+                  << uses[j].path << ": an output must not overwrite an input or another output\n";
+        return ser::kExitUsage;
+      }
+  }
   // Through the environment, so that the isolating mode's children take it too (framework/vk/device.h).
   if (gpuTimeoutSeconds) setenv("SER_GPU_TIMEOUT_MS", std::to_string(gpuTimeoutSeconds * 1000).c_str(), 1);
   const auto mode = validation == "on"    ? ser::ValidationMode::Required
@@ -188,9 +254,39 @@ int main(int argc, char** argv) {
 
     const ser::Baseline baseline = ser::Baseline::load(fails, flakes, skips);
     const bool baselineGiven = !fails.empty() || !flakes.empty() || !skips.empty();
+    {
+      // A fails file naming no case of this suite (a renamed or removed case, a typo) can never match.
+      std::vector<ser::TextLine> unknown;
+      for (const auto& line : baseline.failLines()) {
+        const auto& all = ser::allCases();
+        auto it = std::lower_bound(all.begin(), all.end(), line.text,
+                                   [](const ser::Case& c, const std::string& n) { return c.name < n; });
+        if (it == all.end() || it->name != line.text) unknown.push_back(line);
+      }
+      if (!unknown.empty()) {
+        std::cerr << "ser-suite: warning: " << fails << ": " << unknown.size() << " name(s) of no case of this suite "
+                  << "(renamed or removed? they can never fail):\n";
+        for (const auto& line : unknown) std::cerr << "  " << fails << ":" << line.number << ": " << line.text << "\n";
+      }
+    }
+    // Every report is written once before anything runs: an unwritable path fails now, not after the
+    // run, and a run killed later leaves reports that say they are incomplete.
+    const auto openOutputs = [&] {
+      ser::Report placeholder(nlohmann::json::object(), false);
+      placeholder.addIncomplete("the run has not ended: it is running, or it was killed");
+      return writeOutputs(placeholder, baselineGiven ? &baseline : nullptr, outputs);
+    };
     if (!merge.empty()) {
+      if (!openOutputs()) return ser::kExitBadInput;
       auto report = ser::mergeResults(merge);
-      return finish(*report, baseline, baselineGiven, true, outputs);
+      if (report->records().empty()) {
+        report->printSummary(std::cout);
+        std::cout.flush();
+        (void)writeOutputs(*report, baselineGiven ? &baseline : nullptr, outputs);
+        std::cerr << "ser-suite: the merge holds no case: the results files hold no case record\n";
+        return ser::kExitNoMatch;
+      }
+      return finish(*report, baseline, baselineGiven, true, outputs, ser::kExitIncomplete);
     }
 
     // Selection: --tier and --filter, then the caselists (their union), the skips, the shard.
@@ -201,18 +297,31 @@ int main(int argc, char** argv) {
     }
     std::sort(listed.begin(), listed.end());
     const ser::CaseFilter caseFilter(filter);
+    // --gtest_filter selects too, in every mode (GoogleTest's own run applies it again, to the same effect).
+    const std::string gtestFilter = testing::GTEST_FLAG(filter);
+    const ser::CaseFilter gtestCaseFilter(gtestFilter.empty() ? "*" : gtestFilter);
     // A caselist names its cases exactly: the tier only narrows it when asked for.
     const bool tierGiven = app.count("--tier") > 0;
     const std::optional<ser::Tier> theTier = !caselists.empty() && !tierGiven ? ser::Tier::Full : *ser::parseTier(tier);
     const std::optional<ser::Shard> theShard = shard.empty() ? std::nullopt : std::optional(ser::parseShard(shard));
     std::vector<const ser::Case*> selected;
+    std::vector<std::string> whole;  // the selection before --shard
     for (const ser::Case& c : ser::allCases())
-      if (ser::inTier(c.name, *theTier) && caseFilter.matches(c.name) && (caselists.empty() || std::binary_search(listed.begin(), listed.end(), c.name)) &&
-          !baseline.skipped(c.name) && (!theShard || ser::inShard(c.name, *theShard)))
-        selected.push_back(&c);
+      if (ser::inTier(c.name, *theTier) && caseFilter.matches(c.name) && gtestCaseFilter.matches(c.name) &&
+          (caselists.empty() || std::binary_search(listed.begin(), listed.end(), c.name)) && !baseline.skipped(c.name)) {
+        whole.push_back(c.name);
+        if (!theShard || ser::inShard(c.name, *theShard)) selected.push_back(&c);
+      }
     if (selected.empty()) {
-      std::cerr << "ser-suite: no case matches --filter '" << filter << "' in tier " << ser::tierName(*theTier)
-                << (caselists.empty() && skips.empty() && shard.empty() ? "" : " with --caselist, --skips and --shard")
+      // Only the flags that were given narrowed it.
+      std::vector<std::string> also;
+      if (!caselists.empty()) also.push_back("--caselist");
+      if (!skips.empty()) also.push_back("--skips");
+      if (!shard.empty()) also.push_back("--shard " + shard);
+      if (gtestFilter != "*" && !gtestFilter.empty()) also.push_back("--gtest_filter '" + gtestFilter + "'");
+      std::string with;
+      for (size_t i = 0; i < also.size(); ++i) with += (i == 0 ? " with " : i + 1 == also.size() ? " and " : ", ") + also[i];
+      std::cerr << "ser-suite: no case matches --filter '" << filter << "' in tier " << ser::tierName(*theTier) << with
                 << " (" << ser::allCases().size() << " cases exist; try --list)\n";
       return ser::kExitNoMatch;
     }
@@ -225,11 +334,15 @@ int main(int argc, char** argv) {
       std::cout << "tier " << ser::tierName(*theTier) << ": " << selected.size() << " of " << ser::allCases().size()
                 << " cases selected\n";
     };
+    if (!openOutputs()) return ser::kExitBadInput;
     if (isolate) {
       printTier();
       ser::IsolatedOptions o;
-      o.supervisor.childCommand = {ser::selfExecutable(), "--child",     "--device", device, "--validation",
-                                    validation,           "--ser-emulation", serEmulation};
+      o.self = ser::selfExecutable();
+      o.settings = {device, validation, serEmulation, app.count("--device") > 0, app.count("--validation") > 0,
+                    app.count("--ser-emulation") > 0};
+      o.shard = shard;
+      o.whole = whole;
       o.supervisor.jobs = jobs;
       o.supervisor.batchSize = batchSize;
       o.supervisor.timeoutSeconds = timeout;
@@ -240,10 +353,11 @@ int main(int argc, char** argv) {
       o.live = isatty(1) && !(term && std::string(term) == "dumb");
       std::vector<std::string> names;
       for (const ser::Case* c : selected) names.push_back(c->name);
+      ser::installStopHandlers();  // a SIGTERM ends the children and still writes the reports, marked incomplete
       ser::IsolatedOutcome outcome = ser::runIsolated(o, names, baseline);
       if (outcome.exitCode != ser::kExitOk && !outcome.report) return outcome.exitCode;
-      const int status = finish(*outcome.report, baseline, baselineGiven, true, outputs);
-      return outcome.exitCode != ser::kExitOk ? outcome.exitCode : status;
+      const int status = finish(*outcome.report, baseline, baselineGiven, true, outputs, outcome.exitCode);
+      return outcome.exitCode != ser::kExitOk && status != ser::kExitBadInput ? outcome.exitCode : status;
     }
 
     const std::unique_ptr<ser::Instance> instancePtr = ser::Instance::open(mode, emulation, device);
@@ -263,8 +377,12 @@ int main(int argc, char** argv) {
     }
     if (measure) report.printErrors(std::cout);
     report.setValidationErrors(ser::ValidationLog::get().totalErrors());
-    const int status = finish(report, baseline, baselineGiven, false, outputs);
-    if (const int sig = ser::stopSignal()) {
+    const int sig = ser::stopSignal();
+    if (sig)
+      report.addIncomplete("stopped by signal " + std::to_string(sig) + ": " + std::to_string(report.records().size()) +
+                           " of " + std::to_string(selected.size()) + " cases ended");
+    const int status = finish(report, baseline, baselineGiven, false, outputs, 128 + sig);
+    if (sig && status != ser::kExitBadInput) {
       std::cerr << "ser-suite: stopped by signal " << sig << ": the cases after the one running then were not run; "
                 << "the results of those that ended are written\n";
       return 128 + sig;

@@ -10,7 +10,9 @@
 
 namespace ser {
 
-// Throws InputError: a malformed file, or a case that two files both hold ("FILE:LINE: ...").
+// Throws InputError: a malformed file, or a case that two files both hold ("FILE:LINE: ..."). What the
+// headers promise and the files lack (cases of a cut-off run, a shard I/N not given, a file with no run)
+// goes into the report's incomplete() list.
 std::unique_ptr<Report> mergeResults(const std::vector<std::string>& paths);
 
 }  // namespace ser

@@ -51,6 +51,10 @@ void Report::printSummary(std::ostream& out) const {
   const size_t passed = count(Status::Pass) + count(Status::QualityWarning) + count(Status::CompatibilityWarning);
   const size_t failed = count(Status::Fail) + count(Status::Crash) + count(Status::Timeout);
   out << passed << " passed, " << failed << " failed, " << count(Status::NotSupported) << " skipped\n";
+  if (!incomplete_.empty()) {
+    out << "\nThe results are incomplete:\n";
+    for (const auto& reason : incomplete_) out << "  " << reason << "\n";
+  }
 }
 
 namespace {
@@ -86,6 +90,11 @@ bool Report::printVerdicts(std::ostream& out, const Baseline& baseline) const {
           << (expected ? std::string(statusName(*expected)) : std::string("no failure")) << ")\n";
     }
   }
+  if (!incomplete_.empty()) {
+    // Cases are missing: whatever the others did, this is no verdict on the run.
+    out << "\nThe results are incomplete: they cannot match the baseline.\n";
+    return false;
+  }
   out << (matches ? "\nThe results match the baseline.\n" : "\nThe results do not match the baseline.\n");
   return matches;
 }
@@ -109,15 +118,22 @@ nlohmann::json Report::document(const Baseline* baseline) const {
   nlohmann::json summary = {{"total", records_.size()}, {"seconds", caseSeconds(records_)},
                             {"validation", validation_}, {"validation_errors", validationErrors_}};
   if (wallSeconds_ > 0) summary["wall_seconds"] = wallSeconds_;
+  summary["complete"] = incomplete_.empty();
+  if (!incomplete_.empty()) summary["incomplete"] = incomplete_;
   for (Status s : kAllStatuses) summary[std::string(statusName(s))] = count(s);
   if (baseline) summary["baseline"] = verdicts;
   return {{"device", device_}, {"cases", cases}, {"summary", summary}};
 }
 
 bool Report::writeJson(const std::string& path, const Baseline* baseline) const {
-  std::ofstream out(path);
-  out << document(baseline).dump(2) << "\n";
-  return static_cast<bool>(out);
+  return writeTextFile(path, document(baseline).dump(2) + "\n");
+}
+
+bool writeTextFile(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  out.close();  // the last bytes reach the file (or fail to) here, not at the write
+  return !out.fail();
 }
 
 void Report::printErrors(std::ostream& out) const {

@@ -27,6 +27,12 @@ class Report {
   // Validation messages of the whole run (the single-process mode also counts those between cases).
   void setValidationErrors(size_t n) { validationErrors_ = n; }
   void setWallSeconds(double s) { wallSeconds_ = s; }
+  // Why the report lacks cases it should hold (a run stopped by a signal, a shard missing from a merge):
+  // the JSON summary says "complete": false with these reasons, JUnit gets an error case, the summary
+  // prints them. Empty: complete.
+  void setIncomplete(std::vector<std::string> reasons) { incomplete_ = std::move(reasons); }
+  void addIncomplete(std::string reason) { incomplete_.push_back(std::move(reason)); }
+  const std::vector<std::string>& incomplete() const { return incomplete_; }
   // Records in name order: what every report writes, so that runs compare line by line.
   void sortByName();
 
@@ -38,6 +44,7 @@ class Report {
   bool printVerdicts(std::ostream& out, const Baseline& baseline) const;
   // With a baseline, each record gets "verdict" and the summary the lists of names per verdict.
   nlohmann::json document(const Baseline* baseline) const;
+  // Checked after close: false when any byte did not reach the file (a full disk, /dev/full, /proc).
   bool writeJson(const std::string& path, const Baseline* baseline) const;
   // The measurement table (--measure): per float field, over every case that compared it, the largest
   // error observed, in absolute terms, ULPs and as a share of the tolerance it was held to.
@@ -49,6 +56,10 @@ class Report {
   std::vector<CaseRecord> records_;
   size_t validationErrors_ = 0;
   double wallSeconds_ = 0;
+  std::vector<std::string> incomplete_;
 };
+
+// Writes `text` to `path`, checking the stream after close (a short write on a full disk is an error).
+bool writeTextFile(const std::string& path, const std::string& text);
 
 }  // namespace ser

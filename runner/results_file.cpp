@@ -1,6 +1,8 @@
 #include "runner/results_file.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -29,10 +31,12 @@ nlohmann::json selectionJson(const std::vector<std::string>& names) {
 }
 
 ResultsFile readResultsFile(const std::string& path) {
+  rejectDirectory(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throwInputError(path, 0, std::string("cannot read: ") + std::strerror(errno));
   std::stringstream ss;
-  ss << in.rdbuf();
+  if (in.peek() != std::ifstream::traits_type::eof()) ss << in.rdbuf();
+  if (in.bad()) throwInputError(path, 0, std::string("cannot read: ") + std::strerror(errno));
   const std::string text = ss.str();
 
   ResultsFile file;
@@ -64,6 +68,9 @@ ResultsFile readResultsFile(const std::string& path) {
       h.deviceText = j.value("device_text", "");
       h.validation = j.value("validation", false);
       h.selection = j.value("selection", nlohmann::json::object());
+      h.shard = j.value("shard", "");
+      h.whole = j.value("whole", nlohmann::json());
+      h.settings = j.value("settings", nlohmann::json());
       file.header = h;
     } else if (type != "case") {
       throwInputError(path, number, "expected a case record (\"type\": \"case\")");
@@ -101,11 +108,25 @@ ResultsWriter::~ResultsWriter() {
   if (fd_ >= 0) close(fd_);
 }
 
-bool ResultsWriter::open(const std::string& path, std::optional<size_t> keepBytes) {
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | (keepBytes ? 0 : O_TRUNC), 0644);
-  if (fd_ < 0) return false;
-  if (keepBytes && ftruncate(fd_, static_cast<off_t>(*keepBytes)) != 0) return false;
-  return true;
+std::optional<std::string> ResultsWriter::open(const std::string& path, bool resume) {
+  fd_ = ::open(path.c_str(), O_RDWR | O_CLOEXEC | (resume ? 0 : O_CREAT), 0644);
+  if (fd_ < 0) return "cannot write " + path + ": " + std::strerror(errno);
+  struct stat st {};
+  if (fstat(fd_, &st) != 0) return "cannot write " + path + ": " + std::strerror(errno);
+  if (S_ISDIR(st.st_mode)) return path + ": is a directory, not a file";
+  // Before anything is cut or written: a second run on the same file must not touch it.
+  if (flock(fd_, LOCK_EX | LOCK_NB) != 0)
+    return errno == EWOULDBLOCK ? path + ": in use by another ser-suite run (it holds the file's lock): wait for it "
+                                         "to end, or give another file"
+                                : "cannot lock " + path + ": " + std::strerror(errno);
+  if (!resume && S_ISREG(st.st_mode) && st.st_size > 0)
+    return path + ": already holds results (--results never overwrites them): --resume " + path +
+           " continues that run; remove the file to start a new one";
+  return std::nullopt;
+}
+
+bool ResultsWriter::truncate(size_t keepBytes) {
+  return ftruncate(fd_, static_cast<off_t>(keepBytes)) == 0 && lseek(fd_, 0, SEEK_END) >= 0;
 }
 
 bool ResultsWriter::writeLine(const nlohmann::json& j) {
@@ -121,12 +142,12 @@ bool ResultsWriter::writeLine(const nlohmann::json& j) {
 }
 
 bool ResultsWriter::writeHeader(const RunHeader& h) {
-  return writeLine({{"type", "run"},
-                    {"format", 1},
-                    {"device", h.device},
-                    {"device_text", h.deviceText},
-                    {"validation", h.validation},
-                    {"selection", h.selection}});
+  nlohmann::json j = {{"type", "run"},          {"format", 1},           {"device", h.device},
+                      {"device_text", h.deviceText}, {"validation", h.validation}, {"selection", h.selection}};
+  if (!h.shard.empty()) j["shard"] = h.shard;
+  if (!h.whole.is_null()) j["whole"] = h.whole;
+  if (!h.settings.is_null()) j["settings"] = h.settings;
+  return writeLine(j);
 }
 
 bool ResultsWriter::writeAttempt(const CaseRecord& record, int attempt) {

@@ -1,7 +1,9 @@
 // The results file (--results, --resume): JSON lines, written as cases end so that killing the runner at
 // any moment loses nothing already finished.
 //   line 1: {"type": "run", "format": 1, "device": {...}, "device_text": "...", "validation": bool,
-//            "selection": {"cases": N, "hash": "..."}}
+//            "selection": {"cases": N, "hash": "..."},
+//            "shard": "I/N" (absent: not sharded), "whole": {"cases", "hash"} (the selection before --shard),
+//            "settings": {"device": "...", "validation": "on|off|auto", "ser_emulation": "on|off|auto"}}
 //   then:   {"type": "case", "attempt": 0, <record.h's fields>}   one per case, in the order they ended;
 //           {"type": "case", "attempt": K, ...}                   the K-th retry of a failing case
 // A run killed while writing leaves at most one incomplete last line: readers ignore it (with a warning),
@@ -24,6 +26,9 @@ struct RunHeader {
   std::string deviceText;
   bool validation = false;
   nlohmann::json selection;  // {"cases": N, "hash": "..."}: what --resume checks it continues
+  std::string shard;         // "I/N", or empty: the run was not sharded
+  nlohmann::json whole;      // the selection before --shard (what --merge checks the shards add up to), or null
+  nlohmann::json settings;   // {"device", "validation", "ser_emulation"} as given (what --resume carries), or null
 };
 
 // The selection of a run, as the header stores it: the number of cases and a hash of their names.
@@ -47,8 +52,12 @@ class ResultsWriter {
   ResultsWriter(const ResultsWriter&) = delete;
   ResultsWriter& operator=(const ResultsWriter&) = delete;
 
-  // Truncates the file, or (resume) cuts it to `keepBytes` and appends. Returns false when it cannot.
-  bool open(const std::string& path, std::optional<size_t> keepBytes);
+  // Opens FILE and takes an exclusive lock on it (flock), so that a second run on the same file fails at
+  // once. A new run (`resume` false) creates the file and refuses one that already holds something; a
+  // resumed run opens an existing one. Returns the error message, or nothing.
+  std::optional<std::string> open(const std::string& path, bool resume);
+  // Resume: cuts the file to `keepBytes` (its complete lines) before appending.
+  bool truncate(size_t keepBytes);
   bool isOpen() const { return fd_ >= 0; }
   bool writeHeader(const RunHeader& header);
   // One attempt's own record (its retries, if any, are left out).

@@ -11,19 +11,26 @@
 namespace ser {
 
 Shard parseShard(const std::string& text) {
+  // Digits only (std::stoul would take " 1", "+1" and "-1", the last wrapped), and small enough that
+  // nothing wraps: unsigned is 32 bits, and 4294967297/4294967298 must not read as 1/2.
+  constexpr unsigned long kMax = 1000000;
+  const std::string usage = "--shard: '" + text + "' is not I/N with 1 <= I <= N (e.g. 2/4)";
+  const size_t slash = text.find('/');
+  const auto number = [&](const std::string& part) -> unsigned long {
+    if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos) throw std::invalid_argument(usage);
+    if (part.size() > 7 || std::stoul(part) > kMax)
+      throw std::invalid_argument("--shard: '" + text + "': I and N must be at most " + std::to_string(kMax));
+    return std::stoul(part);
+  };
+  if (slash == std::string::npos) throw std::invalid_argument(usage);
   Shard s;
-  size_t slash = text.find('/'), usedI = 0, usedN = 0;
-  try {
-    if (slash == std::string::npos) throw std::invalid_argument("no slash");
-    s.index = static_cast<unsigned>(std::stoul(text.substr(0, slash), &usedI));
-    s.count = static_cast<unsigned>(std::stoul(text.substr(slash + 1), &usedN));
-  } catch (const std::logic_error&) {
-    usedI = 0;
-  }
-  if (usedI != slash || slash + 1 + usedN != text.size() || s.index < 1 || s.index > s.count)
-    throw std::invalid_argument("--shard: '" + text + "' is not I/N with 1 <= I <= N (e.g. 2/4)");
+  s.index = static_cast<unsigned>(number(text.substr(0, slash)));
+  s.count = static_cast<unsigned>(number(text.substr(slash + 1)));
+  if (s.index < 1 || s.index > s.count) throw std::invalid_argument(usage);
   return s;
 }
+
+std::string shardName(const Shard& s) { return std::to_string(s.index) + "/" + std::to_string(s.count); }
 
 bool inShard(const std::string& name, const Shard& shard) {
   // XXH64 with seed 0 is fixed by its specification: the split is the same on every machine and build.
@@ -38,7 +45,7 @@ std::vector<std::string> loadCaselist(const std::string& path, const std::vector
     auto it = std::lower_bound(all.begin(), all.end(), line.text,
                                [](const Case& c, const std::string& n) { return c.name < n; });
     const bool known = it != all.end() && it->name == line.text;
-    if (!known) throwInputError(path, line.number, "no case is named '" + line.text + "'");
+    if (!known) throwInputError(path, line.number, "no case is named '" + printable(line.text) + "'");
     if (auto [it, added] = seen.emplace(line.text, line.number); !added)
       throwInputError(path, line.number, line.text + " is listed twice (first on line " +
                                              std::to_string(it->second) + ")");

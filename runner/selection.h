@@ -17,6 +17,7 @@ struct Shard {
 
 // "I/N" with 1 <= I <= N. Throws std::invalid_argument with the message for --shard.
 Shard parseShard(const std::string& text);
+std::string shardName(const Shard& shard);  // "I/N"
 bool inShard(const std::string& name, const Shard& shard);
 
 // The names in a caselist file; each must name an existing case. Throws InputError ("FILE:LINE: ...").

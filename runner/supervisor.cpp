@@ -104,7 +104,7 @@ class Run {
  public:
   Run(const SupervisorOptions& o, int attempt, SupervisorEvents& e) : options_(o), attempt_(attempt), events_(e) {}
 
-  std::optional<std::string> go(const std::vector<std::string>& cases) {
+  std::optional<SetupFailure> go(const std::vector<std::string>& cases) {
     const size_t jobs = std::max(1u, options_.jobs);
     // Batches no larger than an even share, so that every job gets work.
     const size_t size = std::max<size_t>(1, std::min(options_.batchSize, (cases.size() + jobs - 1) / jobs));
@@ -116,14 +116,14 @@ class Run {
         queue_.pop_front();
       }
       wait();
-      if (noDevice_) break;
+      if (setupFailure_ || events_.stopRequested()) break;
     }
-    for (Child& c : children_) {  // only after no-device: stop the others
+    for (Child& c : children_) {  // only after a setup failure or a stop: stop the others
       kill(-c.pid, SIGKILL);
       close(c.fd);
       waitpid(c.pid, nullptr, 0);
     }
-    return noDevice_;
+    return setupFailure_;
   }
 
  private:
@@ -132,8 +132,10 @@ class Run {
     int timeoutMs = 500;
     for (const Child& c : children_) {
       fds.push_back({c.fd, POLLIN, 0});
-      const double left = options_.timeoutSeconds - secondsSince(c.lastProgress);
-      if (!c.timedOut) timeoutMs = std::min(timeoutMs, std::max(0, static_cast<int>(left * 1000) + 1));
+      // Clamped in double before the cast: a huge timeout must not overflow int (a negative or zero poll
+      // timeout would spin a core).
+      const double leftMs = (options_.timeoutSeconds - secondsSince(c.lastProgress)) * 1000 + 1;
+      if (!c.timedOut) timeoutMs = std::min(timeoutMs, static_cast<int>(std::clamp(leftMs, 0.0, 500.0)));
     }
     if (poll(fds.data(), fds.size(), timeoutMs) < 0 && errno != EINTR)
       throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
@@ -148,6 +150,7 @@ class Run {
         else if (n == 0 || errno != EINTR) eof = true;
         if (eof) c.reader.finish();
         handleEvents(c);
+        if (events_.stopRequested()) return;
       }
       if (!eof && !c.timedOut && secondsSince(c.lastProgress) > options_.timeoutSeconds) {
         c.timedOut = true;  // its pipe closes once it is dead, and the loop ends it then
@@ -157,6 +160,7 @@ class Run {
       if (eof) {
         end(c);
         it = children_.erase(it);
+        if (setupFailure_) return;
       } else {
         ++it;
       }
@@ -172,7 +176,7 @@ class Run {
       }
       c.lastProgress = Clock::now();
       if (e.type == "DEVICE") {
-        c.sawDevice = true;
+        c.sawDevice = deviceSeen_ = true;
         try {
           events_.device(nlohmann::json::parse(e.payload));
         } catch (const nlohmann::json::exception& ex) {
@@ -206,8 +210,18 @@ class Run {
     int status = 0;
     while (waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
     }
-    if (!c.sawDevice && WIFEXITED(status) && WEXITSTATUS(status) == kExitNoDevice) {
-      noDevice_ = c.output;
+    if (!c.sawDevice && !deviceSeen_) {
+      // No child of this run has opened the device yet, and this one ended first: a device or setup
+      // error (no such device, a bad --device, the driver crashing or hanging in device creation). Every
+      // other child would end the same way; blaming cases for it would take the whole run.
+      const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      std::string what = c.timedOut ? "made no progress within " + formatSeconds(options_.timeoutSeconds) + " and was killed"
+                                    : describeExit(status).substr(std::string("the process ").size());
+      setupFailure_ = SetupFailure{code == kExitBadInput ? kExitBadInput : kExitNoDevice,
+                                   c.output + (code == kExitNoDevice || code == kExitBadInput
+                                                   ? ""
+                                                   : "ser-suite: no Vulkan device: the first child process " + what +
+                                                         " before it reported a device: the run cannot go on\n")};
       return;
     }
     if (c.next >= c.batch.size()) return;
@@ -239,13 +253,14 @@ class Run {
   SupervisorEvents& events_;
   std::deque<std::vector<std::string>> queue_;
   std::list<Child> children_;
-  std::optional<std::string> noDevice_;
+  std::optional<SetupFailure> setupFailure_;
+  bool deviceSeen_ = attempt_ > 0;  // a retry: the device answered the first attempt
 };
 
 }  // namespace
 
-std::optional<std::string> supervise(const SupervisorOptions& options, const std::vector<std::string>& cases,
-                                     int attempt, SupervisorEvents& events) {
+std::optional<SetupFailure> supervise(const SupervisorOptions& options, const std::vector<std::string>& cases,
+                                      int attempt, SupervisorEvents& events) {
   if (cases.empty()) return std::nullopt;
   return Run(options, attempt, events).go(cases);
 }

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -87,28 +88,63 @@ std::string cacheKey(std::string_view source, VkShaderStageFlagBits stage) {
   return hex;
 }
 
-bool readCache(const std::string& path, std::vector<uint32_t>& spirv) {
+// A cache entry: a header, then the module. Everything is checked on read, and any doubt is a miss (the
+// module is compiled again and the entry replaced): a cache is never trusted with a driver's input.
+struct CacheHeader {
+  char magic[8];       // kCacheMagic
+  uint64_t words;      // SPIR-V words that follow; the file is exactly this long
+  uint64_t checksum;   // XXH3-64 of those words
+};
+constexpr char kCacheMagic[8] = {'S', 'E', 'R', 'S', 'P', 'V', '0', '1'};
+constexpr uint64_t kCacheMaxWords = 16u << 20;  // 64 MiB: no shader of the suite comes near
+
+}  // namespace
+
+bool readShaderCacheEntry(const std::string& path, std::vector<uint32_t>& spirv) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) return false;
-  const auto bytes = static_cast<size_t>(in.tellg());
-  if (bytes == 0 || bytes % 4) return false;
-  spirv.resize(bytes / 4);
+  const std::streamoff bytes = in.tellg();
+  CacheHeader h{};
+  if (bytes < static_cast<std::streamoff>(sizeof h)) return false;
   in.seekg(0);
-  return static_cast<bool>(in.read(reinterpret_cast<char*>(spirv.data()), bytes));
+  if (!in.read(reinterpret_cast<char*>(&h), sizeof h)) return false;
+  if (std::memcmp(h.magic, kCacheMagic, sizeof h.magic) != 0 || h.words < 5 || h.words > kCacheMaxWords ||
+      static_cast<uint64_t>(bytes) != sizeof h + h.words * 4)
+    return false;
+  std::vector<uint32_t> words(h.words);
+  if (!in.read(reinterpret_cast<char*>(words.data()), static_cast<std::streamsize>(h.words * 4))) return false;
+  if (words[0] != 0x07230203u || XXH3_64bits(words.data(), words.size() * 4) != h.checksum) return false;
+  spirv = std::move(words);
+  return true;
 }
 
-void writeCache(const std::string& path, const std::vector<uint32_t>& spirv) {
+bool writeShaderCacheEntry(const std::string& path, const std::vector<uint32_t>& spirv, const std::string& tmpPath) {
   std::error_code ec;
   std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
-  // Written under a private name and renamed, so a parallel run never reads half a module.
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out.write(reinterpret_cast<const char*>(spirv.data()), spirv.size() * 4);
-    if (!out) return;
+  // Written under a private name and renamed, so a parallel run never reads half a module; and renamed
+  // only when every byte reached the file (checked after close: a full disk fails there).
+  const std::string tmp = tmpPath.empty() ? path + ".tmp" + std::to_string(::getpid()) : tmpPath;
+  CacheHeader h{};
+  std::memcpy(h.magic, kCacheMagic, sizeof h.magic);
+  h.words = spirv.size();
+  h.checksum = XXH3_64bits(spirv.data(), spirv.size() * 4);
+  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(&h), sizeof h);
+  out.write(reinterpret_cast<const char*>(spirv.data()), static_cast<std::streamsize>(spirv.size() * 4));
+  out.close();
+  if (out.fail()) {
+    std::filesystem::remove(tmp, ec);
+    return false;
   }
   std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    return false;
+  }
+  return true;
 }
+
+namespace {
 
 std::vector<uint32_t> compileUncached(std::string_view source, VkShaderStageFlagBits stage, std::string_view name) {
   initGlslang();
@@ -184,12 +220,12 @@ std::vector<uint32_t> compileGlsl(std::string_view source, VkShaderStageFlagBits
   static const std::string dir = shaderCacheDir();
   const std::string path = dir.empty() ? "" : dir + "/" + cacheKey(source, stage) + ".spv";
   std::vector<uint32_t> spirv;
-  if (!path.empty() && readCache(path, spirv)) {
+  if (!path.empty() && readShaderCacheEntry(path, spirv)) {
     std::lock_guard lock(gMutex);
     ++gStats.hits;
   } else {
     spirv = compileUncached(source, stage, name);
-    if (!path.empty()) writeCache(path, spirv);  // only modules that passed spirv-val are cached
+    if (!path.empty()) (void)writeShaderCacheEntry(path, spirv);  // only modules that passed spirv-val are cached
     std::lock_guard lock(gMutex);
     ++gStats.misses;
   }

@@ -42,4 +42,11 @@ ShaderCacheStats shaderCacheStats();
 // ~/.cache/ser-suite/spirv. SER_SHADER_CACHE=off disables it.
 std::string shaderCacheDir();
 
+// One cache entry (a header with magic, length and checksum, then the module). Reading checks all of it
+// and the SPIR-V magic; anything wrong (random bytes, a cut-off file, another format) returns false, a
+// miss. Writing goes to `tmpPath` (default: a private name beside `path`), is checked after close and
+// renamed into place only when complete; false when it could not be written (nothing is left behind).
+bool readShaderCacheEntry(const std::string& path, std::vector<uint32_t>& spirv);
+bool writeShaderCacheEntry(const std::string& path, const std::vector<uint32_t>& spirv, const std::string& tmpPath = "");
+
 }  // namespace ser

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cstring>
 
 #include "framework/vk/check.h"
@@ -135,8 +136,10 @@ Instance::~Instance() {
 const DeviceInfo& Instance::select(const std::string& selector) const {
   if (selector.empty()) return devices_.front();
   if (std::all_of(selector.begin(), selector.end(), [](unsigned char c) { return std::isdigit(c); })) {
-    size_t index = std::stoul(selector);
-    if (index < devices_.size()) return devices_[index];
+    // Too many digits for an index is no device (std::stoul would throw out_of_range).
+    size_t index = 0;
+    const auto [end, ec] = std::from_chars(selector.data(), selector.data() + selector.size(), index);
+    if (ec == std::errc() && end == selector.data() + selector.size() && index < devices_.size()) return devices_[index];
   }
   for (const DeviceInfo& d : devices_)
     if (lower(d.name).find(lower(selector)) != std::string::npos) return d;

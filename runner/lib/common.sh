@@ -42,7 +42,7 @@ ser_in_root() {
   [ "$(id -u)" = 0 ] || ser_die "entering the forky root needs root (chroot); run as root"
   local -a envs=()
   mapfile -d '' envs < <(ser_passthrough_env)
-  unshare --mount --propagation private -- /bin/bash -euc '
+  ser_run_or_exec unshare --mount --propagation private -- /bin/bash -euc '
     root=$1 top=$2; shift 2
     mount -t proc proc "$root/proc"
     mount --rbind /dev "$root/dev"
@@ -56,9 +56,16 @@ ser_in_root() {
   ' ser-root "$SER_ROOT" "$SER_TOP" "${envs[@]}" /bin/sh -c 'cd "$0" && exec "$@"' "$PWD" "$@"
 }
 
+# With SER_EXEC=1, the command replaces this shell instead of running as its child (runner/run): a signal
+# to the wrapper then reaches the suite itself, and nothing is left running when the wrapper is killed
+# (SIGKILL included), because wrapper and suite are one process. Every step inside ser_in_root execs too.
+ser_run_or_exec() {
+  if [ "${SER_EXEC:-}" = 1 ]; then exec "$@"; else "$@"; fi
+}
+
 # ser_in_env CMD...: runs CMD where the build lives (as recorded by setup).
 ser_in_env() {
   [ -f "$SER_ENV_FILE" ] || ser_die "the suite is not built yet: run runner/setup first"
   local env; env=$(cat "$SER_ENV_FILE")
-  if [ "$env" = host ]; then "$@"; else SER_ROOT=$env ser_in_root "$@"; fi
+  if [ "$env" = host ]; then ser_run_or_exec "$@"; else SER_ROOT=$env ser_in_root "$@"; fi
 }
