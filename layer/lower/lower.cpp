@@ -67,6 +67,8 @@ void rewriteDeclarations(Module& m) {
   }
   std::erase_if(m.annotations, [&](const Instruction& a) {
     if (a.opcode != uint32_t(Op::OpDecorate)) return false;
+    // On any target (glslang decorates the buffer_reference block type). Dropping it changes no read: the
+    // record is read through the handle's address, which is the record's (DESIGN.md "Readings").
     if (a.ops[1] == uint32_t(spv::Decoration::HitObjectShaderRecordBufferEXT) ||
         a.ops[1] == uint32_t(spv::Decoration::HitObjectShaderRecordBufferNV))
       return true;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <spirv-tools/libspirv.hpp>
+#include <spirv/unified1/spirv.hpp11>
 
 // volk (through the framework) before lower.h: it needs vulkan_core.h without prototypes.
 #include "layer/tests/spirv_test_util.h"
@@ -163,7 +164,9 @@ void expectRefused(const std::string& body, const std::string& opcode, const std
 // A raygen that traces with an application push-constant block of `members` (types declared in `types`,
 // member decorations in `decorations`, %Pc the block).
 std::string withPushConstants(const std::string& members, const std::string& types, const std::string& decorations) {
-  std::string text = raygen("%b = OpLoad %as %tlas1\nOpHitObjectTraceRayEXT %h %b %u0 %uFF %u0 %u0 %u0 %orig %f0 %dir %f1 %pay\n",
+  const std::string trace =
+      "%b = OpLoad %as %tlas1\nOpHitObjectTraceRayEXT %h %b %u0 %uFF %u0 %u0 %u0 %orig %f0 %dir %f1 %pay\n";
+  std::string text = raygen(trace,
                             types + "%Pc = OpTypeStruct " + members + "\n%pPc = OpTypePointer PushConstant %Pc\n"
                                     "%pc = OpVariable %pPc PushConstant\n");
   text.insert(text.find("%void = OpTypeVoid"), "OpDecorate %Pc Block\n" + decorations);
@@ -214,6 +217,47 @@ TEST(LowerTargeted, PushConstantOverlapIsCheckedByByteRange) {
   EXPECT_TRUE(pushConstantsRefused("%In", inner,
                                    "OpMemberDecorate %In 0 Offset 0\nOpMemberDecorate %In 1 Offset 16\n"
                                    "OpMemberDecorate %Pc 0 Offset 224\n"));
+}
+
+// HitObjectShaderRecordBufferEXT/NV marks the buffer a hit object's shader-record handle is read through
+// (glslang puts it on the buffer_reference block type, the SPIR-V text names OpVariable). It does not change
+// the address: the read goes through OpBitcast of GetShaderRecordBufferHandle's value, which the lowering makes
+// the record's data address, so the decoration goes and the read stays (DESIGN.md "Readings of ambiguous texts").
+TEST(LowerTargeted, HitObjectShaderRecordBufferDecorationGoesAndTheReadStays) {
+  for (const std::string dialect : {"EXT", "NV"}) {
+    const std::string lower = dialect == "EXT" ? "ext" : "nv";
+    const std::string glsl = R"(#version 460
+#extension GL_EXT_ray_tracing : require
+#extension GL_EXT_buffer_reference : require
+#extension GL_EXT_buffer_reference_uvec2 : require
+#extension GL_)" + dialect + R"(_shader_invocation_reorder : require
+layout(set = 0, binding = 0) uniform accelerationStructureEXT tlas;
+layout(set = 0, binding = 1) buffer Out { uint words[]; } outBuffer;
+layout(location = 0) rayPayloadEXT vec4 p;
+layout(buffer_reference, hitobjectshaderrecord)" + lower + R"(, std430) readonly buffer Srb { uint id; };
+void main() {
+  hitObject)" + dialect + R"( h;
+  hitObjectTraceRay)" + dialect + R"((h, tlas, 0u, 0xFFu, 0u, 1u, 0u, vec3(0), 0.1, vec3(0, 0, 1), 100.0, 0);
+  outBuffer.words[0] = Srb(hitObjectGetShaderRecordBufferHandle)" + dialect + R"((h)).id;
+}
+)";
+    const auto words = ser::compileGlsl(glsl, VK_SHADER_STAGE_RAYGEN_BIT_KHR, "shader_record_" + lower + ".rgen");
+    const uint32_t decoration = dialect == "EXT" ? uint32_t(spv::Decoration::HitObjectShaderRecordBufferEXT)
+                                                 : uint32_t(spv::Decoration::HitObjectShaderRecordBufferNV);
+    auto decorated = [&](const std::vector<uint32_t>& w) {
+      const spirv::Module m = spirv::Module::parse(w);
+      for (const auto& a : m.annotations)
+        if (a.opcode == uint32_t(spv::Op::OpDecorate) && a.ops[1] == decoration) return true;
+      return false;
+    };
+    ASSERT_TRUE(decorated(words)) << dialect << ": glslang no longer emits the decoration";
+    const PipelineLowering out = lowerOne(words);
+    EXPECT_FALSE(decorated(out.stages[0])) << dialect;
+    EXPECT_EQ(testutil::validate(out.stages[0]), "") << testutil::disassemble(out.stages[0]);
+    EXPECT_EQ(callsTo(out.stages[0], "ser_shader_record_handle").size(), 1u) << dialect;
+    EXPECT_NE(testutil::disassemble(out.stages[0]).find("OpBitcast %_ptr_PhysicalStorageBuffer_Srb"), std::string::npos)
+        << dialect;
+  }
 }
 
 TEST(LowerTargeted, MotionFormsAreRefusedByName) {

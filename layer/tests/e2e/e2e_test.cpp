@@ -33,7 +33,7 @@ enum Word : uint32_t {
   kState = 0, kInstanceId = 1, kCustomIndex = 2, kGeometry = 3, kPrimitive = 4, kHitKind = 5, kSbtIndex = 6,
   kFlags = 7, kTMin = 8, kTMax = 9, kWorldOrigin = 10, kWorldDirection = 13, kObjectOrigin = 16,
   kObjectDirection = 19, kAttributes = 22, kRecordId = 25, kO2wTx = 26, kW2oTz = 27, kO2wXx = 28, kW2oXx = 29,
-  kExecuted = 30, kPlain = 50,
+  kExecuted = 30, kPlain = 50, kRecordIdUnqualified = 79,
   // within a payload block
   kPMarker = 0, kPT = 1, kPCustomIndex = 2, kPInstanceId = 3, kPPrimitive = 4, kPGeometry = 5, kPHitKind = 6,
   kPFlags = 7, kPTMin = 8, kPWorldOrigin = 9, kPObjectOrigin = 12, kPAttributes = 15, kPNested = 18, kPCalls = 19,
@@ -267,6 +267,25 @@ TEST_F(E2E, TraceThenGettersAndExecuteNv) {
         EXPECT_EQ(at(w, r, kExecuted + k), at(w, r, kPlain + k)) << "ray " << r << ", word " << k;
       }
   }
+}
+
+// GetShaderRecordBufferHandle read through a buffer reference with hitobjectshaderrecordext (EXT) or
+// hitobjectshaderrecordnv (NV): the record's data, the same as through an unqualified buffer reference, for
+// hits (hit region) and misses (miss region), and after the record index is changed.
+TEST_F(E2E, ShaderRecordBufferQualifiedReferenceReadsTheObjectsRecord) {
+  for (bool nv : {false, true}) {
+    SCOPED_TRACE(nv ? "NV" : "EXT");
+    const auto w = run({"TRACE", nv});
+    for (uint32_t r = 0; r < 3; ++r) {
+      EXPECT_EQ(at(w, r, kRecordId), kHitRecordId[r]) << "ray " << r;
+      EXPECT_EQ(at(w, r, kRecordIdUnqualified), kHitRecordId[r]) << "ray " << r;
+    }
+    EXPECT_EQ(at(w, 3, kRecordId), kMissRecordId[1]);
+    EXPECT_EQ(at(w, 3, kRecordIdUnqualified), kMissRecordId[1]);
+  }
+  const auto w = run({"SET_INDEX"});
+  for (uint32_t r = 0; r < 2; ++r) EXPECT_EQ(at(w, r, kRecordId), kHitRecordId[3]) << "ray " << r;
+  EXPECT_EQ(at(w, 3, kRecordId), kMissRecordId[0]);
 }
 
 TEST_F(E2E, RecordMissExecutesTheGivenMissRecord) {
