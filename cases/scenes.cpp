@@ -117,9 +117,12 @@ Result runScene(Session& session, const Scene& scene) {
 
 std::vector<Case> sceneFamily() {
   std::vector<Case> cases;
-  for (const Scene& scene : sceneLibrary())
-    cases.push_back({"scene." + scene.name, {Feature::RayTracingPipeline}, nullptr,
+  for (const Scene& scene : sceneLibrary()) {
+    FeatureSet features{Feature::RayTracingPipeline};
+    if (skipsPrimitives(scene)) features.add(Feature::PrimitiveCulling);
+    cases.push_back({"scene." + scene.name, features, nullptr,
                      [&scene](Session& s) { return runScene(s, scene); }});
+  }
   return cases;
 }
 

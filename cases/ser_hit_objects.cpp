@@ -109,6 +109,16 @@ std::function<std::optional<std::string>(const DeviceInfo&)> fromQuerySupport(Co
 
 // Where a ray query that confirms every triangle candidate commits what traceRayEXT commits: triangles
 // only, and no any-hit program that ignores or terminates.
+// What a probe's cases need on a scene: a pipeline trace of its SkipTriangles / SkipAABBs rays needs
+// rayTraversalPrimitiveCulling (raytraversal.adoc, Ray Primitive Culling); record-from-query traces them with a
+// ray query, for which rayQuery (already required) is enough.
+FeatureSet sceneFeatures(const FeatureSet& base, const ProbeKey& key, const Scene& s) {
+  FeatureSet f = base;
+  const bool onlyQueries = isFromQuery(key.construct) && key.stage == Stage::Raygen;
+  if (skipsPrimitives(s) && !onlyQueries) f.add(Feature::PrimitiveCulling);
+  return f;
+}
+
 bool queryMatchesTrace(const Scene& s) {
   for (const Blas& b : s.blases)
     for (const Geometry& g : b.geometries)
@@ -139,7 +149,7 @@ std::vector<Case> hitObjectFamily() {
             if (construct == Construct::TraceSetSbtIndex && !setSbtIndexChecks(*g)) continue;
             const std::string name = std::string("ser.") + dialectName(dialect) + "." + constructName(construct) +
                                      "." + g->name + "." + stageName(stage) + "." + d->scene->name;
-            cases.push_back({name, probeFeatures(dialect, construct), fromQuerySupport(construct),
+            cases.push_back({name, sceneFeatures(probeFeatures(dialect, construct), key, *d->scene), fromQuerySupport(construct),
                              [key, data, g](Session& s) { return runGetters(s, key, *data, {g}); }});
             // Execute with a payload of another type and location than the trace's (ray generation, where
             // no primary trace fixes the payload type): the executed shader must see and fill that one, and
@@ -149,7 +159,7 @@ std::vector<Case> hitObjectFamily() {
               other.otherPayload = true;
               cases.push_back({std::string("ser.") + dialectName(dialect) + "." + constructName(construct) +
                                    ".execute_other_payload_type." + stageName(stage) + "." + d->scene->name,
-                               probeFeatures(dialect, construct), nullptr,
+                               sceneFeatures(probeFeatures(dialect, construct), other, *d->scene), nullptr,
                                [other, data, applicable](Session& s) { return runGetters(s, other, *data, applicable); }});
             }
           }
@@ -196,7 +206,7 @@ std::vector<Case> reorderHitObjectFamily() {
               // read from the still empty object, a constant that `uniform` already covers.
               if (r == ProbeReorder::TraceReorderExecuteHint && hintFromHit(h)) continue;
               cases.push_back({prefix + "bits_" + std::to_string(bits) + "." + probeHintName(h) + "." + d->scene->name,
-                               features, nullptr,
+                               sceneFeatures(features, key, *d->scene), nullptr,
                                [key, data, all, h, bits](Session& s) { return runGetters(s, key, *data, all, h, bits); }});
             }
           continue;
@@ -209,14 +219,14 @@ std::vector<Case> reorderHitObjectFamily() {
           // BothPayloads reorders with a per-lane hint of 8 bits (its reorder is a hinted one).
           const ProbeHint hint = r == ProbeReorder::BothPayloads ? ProbeHint::PerLane : ProbeHint::Zero;
           const uint32_t bits = r == ProbeReorder::BothPayloads ? 8 : 0;
-          cases.push_back({prefix + d->scene->name, features, nullptr, [key, data, both, hint, bits](Session& s) {
+          cases.push_back({prefix + d->scene->name, sceneFeatures(features, key, *d->scene), nullptr, [key, data, both, hint, bits](Session& s) {
                              return runGetters(s, key, *data, both, hint, bits);
                            }});
           continue;
         }
         for (const Getter& g : hitObjectGetters()) {
           if (g.extOnly && dialect != Dialect::Ext) continue;
-          cases.push_back({prefix + g.name + "." + d->scene->name, features, nullptr,
+          cases.push_back({prefix + g.name + "." + d->scene->name, sceneFeatures(features, key, *d->scene), nullptr,
                            [key, data, &g](Session& s) { return runGetters(s, key, *data, {&g}); }});
         }
       }

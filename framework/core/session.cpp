@@ -9,7 +9,14 @@
 
 namespace ser {
 
-Device& Session::device(const FeatureSet& features) {
+Device& Session::device(const FeatureSet& asked) {
+  // rayTraversalPrimitiveCulling comes with ray tracing pipelines wherever the device has it, so that the
+  // cases of a family keep one device (and its shared pipelines and dispatches) across scenes with and
+  // without SkipTriangles / SkipAABBs rays; the cases whose scenes have such rays list the feature and are
+  // NotSupported without it (raytraversal.adoc, Ray Primitive Culling).
+  FeatureSet features = asked;
+  if (features.has(Feature::RayTracingPipeline) && info_.supported.has(Feature::PrimitiveCulling))
+    features.add(Feature::PrimitiveCulling);
   if (!device_ || !(device_->features() == features)) {
     shared_.clear();
     keyModules_.clear();

@@ -144,4 +144,12 @@ struct Scene {
   std::string beyondFloat;
 };
 
+// Whether some ray of the scene carries SkipTrianglesKHR or SkipAABBsKHR: a pipeline trace of it needs
+// rayTraversalPrimitiveCulling (raytraversal.adoc, Ray Primitive Culling; Feature::PrimitiveCulling).
+inline bool skipsPrimitives(const Scene& s) {
+  for (const Ray& r : s.rays)
+    if (r.flags & (kRaySkipTriangles | kRaySkipAabbs)) return true;
+  return false;
+}
+
 }  // namespace ser

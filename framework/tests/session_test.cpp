@@ -31,6 +31,16 @@ Case makeCase(FeatureSet features, std::function<Result(Session&)> run) {
   return Case{"test.case", features, nullptr, std::move(run)};
 }
 
+// rayTraversalPrimitiveCulling comes with ray tracing wherever the device has it (framework/core/session.cpp),
+// so asking for it or not gives the same device.
+TEST_F(SessionTest, PrimitiveCullingEnabledWithRayTracing) {
+  if (!session().info().supported.has(Feature::RayTracingPipeline)) GTEST_SKIP() << "no ray tracing pipelines";
+  const bool has = session().info().supported.has(Feature::PrimitiveCulling);
+  Device* plain = &session().device({Feature::RayTracingPipeline});
+  EXPECT_EQ(plain->features().has(Feature::PrimitiveCulling), has);
+  if (has) EXPECT_EQ(&session().device({Feature::RayTracingPipeline, Feature::PrimitiveCulling}), plain);
+}
+
 TEST_F(SessionTest, UnsupportedFeatureIsNotSupportedWithoutRunning) {
   bool ran = false;
   // No Mesa driver has SER, and no driver has both ... so pick one the device lacks.

@@ -98,6 +98,7 @@ DeviceInfo queryDeviceInfo(VkPhysicalDevice device, uint32_t index) {
                     info.hasExtension(VK_KHR_DEFERRED_HOST_OPERATIONS_EXTENSION_NAME);
   const bool rtOk = asOk && hasRt && rtf.rayTracingPipeline;
   if (rtOk) info.supported.add(Feature::RayTracingPipeline);
+  if (rtOk && rtf.rayTraversalPrimitiveCulling) info.supported.add(Feature::PrimitiveCulling);
   if (asOk && hasRq && rq.rayQuery) info.supported.add(Feature::RayQuery);
   if (rtOk && hasSerExt && serExtF.rayTracingInvocationReorder) info.supported.add(Feature::SerExt);
   if (rtOk && hasSerNv && serNvF.rayTracingInvocationReorder) info.supported.add(Feature::SerNv);
@@ -210,6 +211,7 @@ nlohmann::json deviceReportJson(const DeviceInfo& d) {
                       {"ray_query", d.supported.has(Feature::RayQuery)},
                       {"position_fetch", d.supported.has(Feature::PositionFetch)},
                       {"motion_blur", d.supported.has(Feature::MotionBlur)},
+                      {"primitive_culling", d.supported.has(Feature::PrimitiveCulling)},
                       {"ser_ext", serJson(d.serExt)},
                       {"ser_nv", serJson(d.serNv)},
                       {"ser_emulation", d.serEmulation.empty() ? nlohmann::json(nullptr) : nlohmann::json(d.serEmulation)}};

@@ -19,6 +19,7 @@ std::string featureName(Feature f) {
     case Feature::SerNv: return VK_NV_RAY_TRACING_INVOCATION_REORDER_EXTENSION_NAME;
     case Feature::PositionFetch: return VK_KHR_RAY_TRACING_POSITION_FETCH_EXTENSION_NAME;
     case Feature::MotionBlur: return VK_NV_RAY_TRACING_MOTION_BLUR_EXTENSION_NAME;
+    case Feature::PrimitiveCulling: return "rayTraversalPrimitiveCulling";
     case Feature::ShaderInt64: return "shaderInt64";
     case Feature::ShaderFloat64: return "shaderFloat64";
     case Feature::Count: break;
@@ -36,7 +37,8 @@ std::vector<const char*> featureExtensions(Feature f) {
     return v;
   };
   switch (f) {
-    case Feature::RayTracingPipeline: return with({VK_KHR_RAY_TRACING_PIPELINE_EXTENSION_NAME});
+    case Feature::RayTracingPipeline:
+    case Feature::PrimitiveCulling: return with({VK_KHR_RAY_TRACING_PIPELINE_EXTENSION_NAME});
     case Feature::RayQuery: return with({VK_KHR_RAY_QUERY_EXTENSION_NAME});
     case Feature::SerExt:
       return with({VK_KHR_RAY_TRACING_PIPELINE_EXTENSION_NAME,

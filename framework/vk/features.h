@@ -15,6 +15,11 @@ enum class Feature : unsigned {
   SerNv,               // VK_NV_ray_tracing_invocation_reorder, feature rayTracingInvocationReorder
   PositionFetch,       // VK_KHR_ray_tracing_position_fetch
   MotionBlur,          // VK_NV_ray_tracing_motion_blur
+  // VkPhysicalDeviceRayTracingPipelineFeaturesKHR::rayTraversalPrimitiveCulling: pipeline traces of rays with
+  // SkipTrianglesKHR / SkipAABBsKHR (raytraversal.adoc, Ray Primitive Culling: "If the
+  // rayTraversalPrimitiveCulling or rayQuery features are enabled, the SkipTrianglesKHR and SkipAABBsKHR ray
+  // flags can be specified"). Ray queries need no more than RayQuery.
+  PrimitiveCulling,
   ShaderInt64,
   ShaderFloat64,
   Count,
