@@ -7,7 +7,8 @@
 // The specification (VK_EXT_ray_tracing_invocation_reorder, reordering hint REORDER) promises that
 // conditions exist under which reordering changes the order of invocations; CTS asks this of one pixel.
 // Here, under REORDER: Pass when coherence improves by at least kActivityMinImprovement, QualityWarning
-// when it does not. Under NONE (the no-op fallback): NotSupported, with the figures in the message.
+// when it does not. In EXT the trace is a repack point too, so coherence is also measured before the trace
+// (in launch order) and a drop made by the trace is reported as the trace's, not as reorderThread's shortfall. Under NONE (the no-op fallback): NotSupported, with the figures in the message.
 // Either way, a lost, duplicated or changed invocation, or a subgroup count that disagrees with the lanes
 // in the subgroup, is a Fail.
 //
@@ -58,9 +59,23 @@ Result judge(Session& session, Dialect d, ActivityMode mode) {
   if (hint != VK_RAY_TRACING_INVOCATION_REORDER_MODE_REORDER_EXT)
     return Result::notSupported("the reordering hint is " + reorderModeName(hint) +
                                 ": the implementation never reorders, so there is no activity to measure; " + figures);
+  const std::string needed = std::to_string(int(kActivityMinImprovement * 100)) + "% fewer distinct keys";
+  if (d == Dialect::Ext) {
+    // EXT: hitObjectTraceRayEXT is itself a repack point (the Vulkan ray tracing chapter's invocation repack
+    // instructions name OpHitObjectTraceRayEXT; D3D12's HitObject::TraceRay "introduces a reorder point"), so
+    // the trace may already have sorted the subgroups that reorderThread then finds coherent. Judged from
+    // launch order to after reorderThread, with the drop attributed to the point that made it.
+    if (c.change() <= -kActivityMinImprovement) return Result::pass(figures);
+    if (c.totalChange() <= -kActivityMinImprovement)
+      return Result::pass("the subgroups were made more coherent at hitObjectTraceRayEXT (a repack point in EXT), "
+                          "before reorderThread: " + figures);
+    return Result::qualityWarning("neither hitObjectTraceRayEXT nor reorderThread made subgroups measurably more "
+                                  "coherent (needed at least " + needed + " from launch order): " + figures);
+  }
+  // NV: the trace is no repack point (GLSL_NV_shader_invocation_reorder); reorderThread alone is judged.
   if (c.change() <= -kActivityMinImprovement) return Result::pass(figures);
   return Result::qualityWarning("reorderThread did not make subgroups measurably more coherent (needed at least " +
-                                std::to_string(int(kActivityMinImprovement * 100)) + "% fewer distinct keys): " + figures);
+                                needed + "): " + figures);
 }
 
 std::vector<Case> activityFamily() {

@@ -11,7 +11,7 @@ const uint kGridSide = 16u;
 const uint kInstances = kGridSide * kGridSide;
 const uint kMaterials = 8u;
 const uint kMissKey = kMaterials;  // the key of a ray that misses: the miss shader
-const uint kActivityWords = 12u;
+const uint kActivityWords = 17u;
 
 struct ActivityPayload {
   uint key;    // the material whose shader ran (kMissKey: the miss shader)
@@ -32,4 +32,10 @@ void activityRay(uint i, out vec3 origin, out vec3 direction) {
   const vec2 jitter = (vec2(float((h >> 20u) & 15u), float((h >> 24u) & 15u)) / 15.0 - 0.5) * 0.25;
   origin = vec3(centre + (miss ? vec2(1.0) : jitter), -1.0);
   direction = vec3(0.0, 0.0, 1.0);
+}
+
+// The key ray i will carry, known before it is traced (framework/ser/activity.cpp: activityExpectedKey).
+uint activityKey(uint i) {
+  const uint h = pcgHash(i);
+  return ((h >> 16u) & 7u) == 0u ? kMissKey : materialOf(h % kInstances);
 }

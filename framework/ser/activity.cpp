@@ -178,10 +178,13 @@ CoherenceFigures coherence(const std::vector<uint32_t>& w, uint32_t rays) {
     if (r[kActKey] != want) error(i, "key before the reorder " + std::to_string(r[kActKey]) + ", expected " + std::to_string(want));
     if (r[kActAfter + kActKey] != want)
       error(i, "key after the reorder " + std::to_string(r[kActAfter + kActKey]) + ", expected " + std::to_string(want));
+    if (r[kActBeforeTrace + kActKey] != want)
+      error(i, "key before the trace " + std::to_string(r[kActBeforeTrace + kActKey]) + ", expected " + std::to_string(want));
     if (r[kActExecutedKey] != want)
       error(i, "executed the shader of key " + std::to_string(r[kActExecutedKey]) + ", expected " + std::to_string(want));
     if (r[kActSubgroup] != r[kActAfter + kActSubgroup] || r[kActLane] != r[kActAfter + kActLane]) ++moved;
   }
+  c.launch = side(w, rays, kActBeforeTrace, "before the trace", c.errors);
   c.before = side(w, rays, 0, "before the reorder", c.errors);
   c.after = side(w, rays, kActAfter, "after the reorder", c.errors);
   c.moved = rays ? double(moved) / rays : 0;
@@ -193,7 +196,9 @@ std::string CoherenceFigures::describe() const {
          fixed(after.meanDistinct) + " after (" + (change() <= 0 ? "" : "+") + fixed(100 * change(), 1) +
          "%); subgroups " + std::to_string(before.subgroups) + " -> " + std::to_string(after.subgroups) +
          ", mean active lanes " + fixed(before.meanLanes, 1) + " -> " + fixed(after.meanLanes, 1) + "; " +
-         fixed(100 * moved, 1) + "% of invocations changed subgroup or lane";
+         fixed(100 * moved, 1) + "% of invocations changed subgroup or lane; before the trace " +
+         fixed(launch.meanDistinct) + " (at the trace " + (traceChange() <= 0 ? "" : "+") + fixed(100 * traceChange(), 1) +
+         "%, trace and reorder together " + (totalChange() <= 0 ? "" : "+") + fixed(100 * totalChange(), 1) + "%)";
 }
 
 }  // namespace ser

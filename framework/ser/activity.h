@@ -38,13 +38,17 @@ inline constexpr uint32_t kActivityGridSide = 16;
 inline constexpr uint32_t kActivityInstances = kActivityGridSide * kActivityGridSide;
 inline constexpr uint32_t kActivityMaterials = 8;
 inline constexpr uint32_t kActivityMissKey = kActivityMaterials;
-inline constexpr uint32_t kActivityWords = 12;  // per invocation, when recording
+inline constexpr uint32_t kActivityWords = 17;  // per invocation, when recording
 inline constexpr uint32_t kActivityHintBits = 4;  // keys 0..8 fit
 static_assert(kActivityMissKey < (1u << kActivityHintBits));
 
-// Words of one invocation's activity record: side s (0 before, 1 after the reorder) at s * 5 + field.
+// Words of one invocation's activity record: a side's five fields at its base + field. Sides: 0 just after the
+// trace (before reorderThread), kActAfter after reorderThread, kActBeforeTrace at launch, before the trace
+// (the key then comes from the ray's target, as activityExpectedKey computes it). In EXT the trace is itself a
+// repack point (the Vulkan ray tracing chapter lists OpHitObjectTraceRayEXT among the invocation repack
+// instructions; OpHitObjectTraceRayNV is not listed), so coherence may already change there.
 enum ActivityWord : uint32_t { kActKey = 0, kActSubgroup = 1, kActLane = 2, kActLanes = 3, kActDistinct = 4,
-                               kActAfter = 5, kActExecutedKey = 10, kActDone = 11 };
+                               kActAfter = 5, kActExecutedKey = 10, kActDone = 11, kActBeforeTrace = 12 };
 
 // The CPU mirror of ser_activity.glsl (its hash is pcgHash, framework/ser/probe.h).
 uint32_t activityMaterial(uint32_t instance);
@@ -88,13 +92,17 @@ struct SideFigures {
   double meanLanes = 0;         // mean active lanes per subgroup
 };
 struct CoherenceFigures {
-  SideFigures before, after;
+  SideFigures launch;  // before the trace, in launch order
+  SideFigures before, after;  // after the trace (before reorderThread), after reorderThread
   double moved = 0;  // fraction of invocations whose (subgroup, lane) changed across the reorder
   // Functional errors (a lost or duplicated invocation, a key or shader changed, a subgroup count that
   // disagrees with the lanes' keys): each one a sentence; empty when everything held.
   std::vector<std::string> errors;
   // after.meanDistinct / before.meanDistinct - 1 (negative: more coherent after the reorder).
   double change() const { return before.meanDistinct > 0 ? after.meanDistinct / before.meanDistinct - 1 : 0; }
+  // What the trace did: before.meanDistinct / launch.meanDistinct - 1; and trace and reorder together.
+  double traceChange() const { return launch.meanDistinct > 0 ? before.meanDistinct / launch.meanDistinct - 1 : 0; }
+  double totalChange() const { return launch.meanDistinct > 0 ? after.meanDistinct / launch.meanDistinct - 1 : 0; }
   std::string describe() const;
 };
 // From `rays` activity records (kActivityWords each). Pure arithmetic: unit-tested without a device.

@@ -54,9 +54,11 @@ TEST(ActivityScene, KeysMirrorTheShaderAndScatterOverEveryShader) {
   EXPECT_LT(same, 16u);
 }
 
-// Records of `rays` invocations in subgroups of `width` lanes by launch order before the reorder, and
-// after it grouped as `after` says (after[i] = the subgroup leader invocation i is in then).
-std::vector<uint32_t> records(uint32_t rays, uint32_t width, const std::vector<uint32_t>& after) {
+// Records of `rays` invocations in subgroups of `width` lanes by launch order before the trace and (unless
+// `atTrace` regroups them: the EXT trace is a repack point) before the reorder, and after it grouped as
+// `after` says (after[i] = the subgroup leader invocation i is in then).
+std::vector<uint32_t> records(uint32_t rays, uint32_t width, const std::vector<uint32_t>& after,
+                              const std::vector<uint32_t>* atTrace = nullptr) {
   std::vector<uint32_t> w(rays * kActivityWords);
   auto fill = [&](uint32_t base, auto leaderOf) {
     for (uint32_t i = 0; i < rays; ++i) {
@@ -76,7 +78,8 @@ std::vector<uint32_t> records(uint32_t rays, uint32_t width, const std::vector<u
       r[kActDistinct] = static_cast<uint32_t>(keys.size());
     }
   };
-  fill(0, [&](uint32_t i) { return i / width * width; });
+  fill(kActBeforeTrace, [&](uint32_t i) { return i / width * width; });
+  fill(0, [&](uint32_t i) { return atTrace ? (*atTrace)[i] : i / width * width; });
   fill(kActAfter, [&](uint32_t i) { return after[i]; });
   for (uint32_t i = 0; i < rays; ++i) {
     w[i * kActivityWords + kActExecutedKey] = activityExpectedKey(i);
@@ -109,6 +112,22 @@ TEST(ActivityCoherence, GroupingByKeyImproves) {
   EXPECT_GT(c.before.meanDistinct, 3.0);
   EXPECT_LE(c.change(), -kActivityMinImprovement);
   EXPECT_GT(c.moved, 0.5);
+}
+
+TEST(ActivityCoherence, ADropAtTheTraceIsTheTraces) {
+  // The trace groups by key (EXT: a repack point); reorderThread then keeps that order.
+  std::vector<uint32_t> byKey(64);
+  for (uint32_t i = 0; i < 64; ++i)
+    for (uint32_t j = 0; j <= i; ++j)
+      if (activityExpectedKey(j) == activityExpectedKey(i)) { byKey[i] = j; break; }
+  const CoherenceFigures c = coherence(records(64, 8, byKey, &byKey), 64);
+  EXPECT_TRUE(c.errors.empty()) << c.errors.front();
+  EXPECT_GT(c.launch.meanDistinct, 3.0);
+  EXPECT_DOUBLE_EQ(c.before.meanDistinct, 1.0);
+  EXPECT_DOUBLE_EQ(c.change(), 0.0);  // nothing left for reorderThread
+  EXPECT_LE(c.traceChange(), -kActivityMinImprovement);
+  EXPECT_DOUBLE_EQ(c.totalChange(), c.traceChange());
+  EXPECT_NE(c.describe().find("before the trace"), std::string::npos) << c.describe();
 }
 
 TEST(ActivityCoherence, LostInvocationAndWrongCountAreErrors) {
