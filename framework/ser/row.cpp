@@ -47,6 +47,7 @@ std::vector<ProbeShader> RowPipeline::shaders() const {
   std::vector<ProbeShader> all = {raygen, miss, closestHit};
   if (anyHit) all.push_back(*anyHit);
   if (intersection) all.push_back(*intersection);
+  if (secondMiss) all.push_back(*secondMiss);
   return all;
 }
 
@@ -87,6 +88,8 @@ std::vector<uint32_t> runRow(Session& session, const FeatureSet& features, const
       RtPipelineDesc desc;
       desc.raygen.push_back(add(desc, p.raygen));
       desc.miss.push_back(add(desc, p.miss));
+      if (p.secondMiss) desc.miss.push_back(add(desc, *p.secondMiss));
+      desc.maxRecursionDepth = p.recursionDepth;
       HitGroupDesc hit;
       hit.closestHit = add(desc, p.closestHit);
       if (p.anyHit) hit.anyHit = add(desc, *p.anyHit);
@@ -96,7 +99,9 @@ std::vector<uint32_t> runRow(Session& session, const FeatureSet& features, const
       return b;
     });
     DescriptorSet set(device, built.layout, bindings);
-    Sbt sbt(device, *built.pipeline, SbtDesc{{0, {}}, {{1, {}}}, {{2, {}}}, {}});
+    const SbtDesc sbtDesc = p.secondMiss ? SbtDesc{{0, {}}, {{1, {}}, {2, {}}}, {{3, {}}}, {}}
+                                         : SbtDesc{{0, {}}, {{1, {}}}, {{2, {}}}, {}};
+    Sbt sbt(device, *built.pipeline, sbtDesc);
     device.submit([&](VkCommandBuffer cmd) {
       vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, built.pipeline->handle());
       set.bind(cmd);

@@ -34,6 +34,8 @@ struct RowPipeline {
   std::string name;  // the pipeline's cache key in the session
   ProbeShader raygen, miss, closestHit;
   std::optional<ProbeShader> anyHit, intersection;
+  std::optional<ProbeShader> secondMiss;  // miss record 1 (groups: raygen 0, misses 1-2, hit 3)
+  uint32_t recursionDepth = 1;
   std::vector<ProbeShader> shaders() const;  // every module (for compile-only tests)
 };
 

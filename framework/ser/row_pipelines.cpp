@@ -100,4 +100,63 @@ RowPipeline tracePayloadPipeline(std::optional<Dialect> d) {
   return p;
 }
 
+const char* queryProceduralName(QueryProcedural v) {
+  switch (v) {
+    case QueryProcedural::Location2: return "location_2";
+    case QueryProcedural::SeveralLocations: return "several_locations";
+    case QueryProcedural::HitKind: return "hit_kind";
+  }
+  return "?";
+}
+
+RowPipeline queryProceduralPipeline(QueryProcedural v) {
+  // location_2: recorded from and read through location 2; several_locations: recorded from 2, read through
+  // location 0, and a second object recorded from 0 read through 2; hit_kind: the overload, from location 0.
+  const bool hitKind = v == QueryProcedural::HitKind;
+  const std::string recordLocation = hitKind ? "0" : "2";
+  const std::string record = hitKind ? "hoRecordFromQuery(h, q, 0u, 0, " + std::to_string(kQueryHitKind) + "u);"
+                                     : "hoRecordFromQuery(h, q, 0u, " + recordLocation + ");";
+  RowPipeline p;
+  p.name = std::string("query_procedural.") + queryProceduralName(v);
+  p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_query_procedural.rgen",
+              {{"RECORD", record},
+               {"RECORD_LOCATION", recordLocation},
+               {"READ_LOCATION", v == QueryProcedural::Location2 ? "2" : "0"},
+               {"SECOND_OBJECT", v == QueryProcedural::SeveralLocations ? "1" : "0"}}};
+  p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row.rmiss", {}};
+  p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_query_procedural.rchit", {}};
+  // A procedural hit group, as the boxes need; its intersection shader never runs (no pipeline trace).
+  const AttributeType& vec4 = attributeTypes()[3];
+  p.intersection = ProbeShader{VK_SHADER_STAGE_INTERSECTION_BIT_KHR, "ser_attributes.rint",
+                               {{"ATTR_DECL", vec4.decl}, {"ATTR_VAR", vec4.var}, {"WRITE_ATTR", writeCode(vec4)}}};
+  return p;
+}
+
+RowPipeline missSbtIndexPipeline(bool traced) {
+  RowPipeline p;
+  p.name = std::string("miss_sbt_index.") + (traced ? "traced" : "recorded");
+  p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_miss_sbt_index.rgen",
+              {{"TRACED", traced ? "1" : "0"}, {"FROM", traced ? "traced" : "recorded"}}};
+  p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row.rmiss", {}};
+  p.secondMiss = ProbeShader{VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row_miss2.rmiss", {}};
+  p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_row_plain.rchit", {}};
+  return p;
+}
+
+RowPipeline incomingPayloadPipeline(Dialect d, Stage stage) {
+  RowPipeline p;
+  p.name = std::string("incoming_payload.") + dialectName(d) + "." + stageName(stage);
+  p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_incoming_payload.rgen", {}};
+  const Substitutions dialect = {{"DIALECT", dialectMacro(d)}};
+  if (stage == Stage::Miss) {
+    p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_incoming_payload.rmiss", dialect};
+    p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_row_plain.rchit", {}};
+  } else {
+    p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row.rmiss", {}};
+    p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_incoming_payload.rchit", dialect};
+  }
+  p.recursionDepth = 2;  // raygen -> closest-hit / miss -> the executed shader
+  return p;
+}
+
 }  // namespace ser

@@ -39,6 +39,19 @@ RowPipeline sbtIndexPipeline(Dialect d);
 // No dialect: the core twin (traceRayEXT; the closest-hit or miss marks the payload: word 5).
 RowPipeline tracePayloadPipeline(std::optional<Dialect> d);
 
+// Record-from-query with a procedural commit (ser.ext.record_from_query_procedural.<variant>):
+// shaders/ser_query_procedural.*; words in the raygen's header comment.
+enum class QueryProcedural { Location2, SeveralLocations, HitKind };
+const char* queryProceduralName(QueryProcedural v);  // "location_2", "several_locations", "hit_kind"
+RowPipeline queryProceduralPipeline(QueryProcedural v);
+inline constexpr uint32_t kQueryHitKind = 0x42;  // the hitKind overload's value (user hit kinds are 0..0x7F)
+// Set-index on a miss object (ser.ext.set_sbt_record_index_miss.<from>): shaders/ser_miss_sbt_index.rgen.
+RowPipeline missSbtIndexPipeline(bool traced);
+// Execute with the incoming payload from a closest-hit or a miss (ser.<d>.execute_incoming_payload.<stage>):
+// shaders/ser_incoming_payload.*.
+RowPipeline incomingPayloadPipeline(Dialect d, Stage stage);
+
 inline constexpr uint32_t kRowHitKind = 7, kRowMissMarker = 0x3155, kRowHitMarker = 0xC0DE0000;
+inline constexpr uint32_t kRowMiss2Marker = 0x3255, kIncomingPayloadAdd = 0x00100000;
 
 }  // namespace ser

@@ -33,6 +33,13 @@ TEST(RowCompile, SbtIndexAndTracePayloadInBothDialects) {
   expectCompiles(tracePayloadPipeline(std::nullopt));
 }
 
+TEST(RowCompile, QueryProceduralMissSbtIndexAndIncomingPayload) {
+  for (QueryProcedural v : {QueryProcedural::Location2, QueryProcedural::SeveralLocations, QueryProcedural::HitKind})
+    expectCompiles(queryProceduralPipeline(v));
+  for (bool traced : {false, true}) expectCompiles(missSbtIndexPipeline(traced));
+  for (Stage stage : {Stage::ClosestHit, Stage::Miss}) expectCompiles(incomingPayloadPipeline(Dialect::Ext, stage));
+}
+
 TEST(RowScene, EveryTypeFitsTheMinimumAttributeSizeAndNamesAreUnique) {
   std::set<std::string> names;
   for (const AttributeType& t : attributeTypes()) {

@@ -1,0 +1,50 @@
+// ser.ext.execute_incoming_payload.<stage>: a closest-hit (or miss) shader makes a hit object and
+// executes it with its own incoming payload (the rayPayloadInEXT of the trace that reached it), on the row
+// scene (framework/ser/row.h). closest_hit: a miss recorded with the incoming ray; the miss shader writes its
+// marker into that payload. miss: a trace of a row ray that hits primitive i % 16; the closest-hit writes its
+// marker. The probe then adds kIncomingPayloadAdd, and ray generation must see both (the payload it passed is
+// the one the executed shader wrote). The payload operand names a payload variable of the shader, incoming ones
+// included (GLSL_EXT/NV_shader_invocation_reorder, hitObjectExecuteShader*).
+#include "framework/compare/expectations.h"
+#include "framework/core/case.h"
+#include "framework/ser/row_pipelines.h"
+
+namespace ser {
+namespace {
+
+Result checkIncoming(Session& s, Dialect d, Stage stage) {
+  const FeatureSet f{Feature::RayTracingPipeline, dialectFeature(d)};
+  const std::vector<uint32_t> w = runRow(s, f, incomingPayloadPipeline(d, stage), RowGeometry::OpaqueTriangles, {});
+  Expectations e("ray");
+  for (uint32_t i = 0; i < kRowRays; ++i) {
+    const uint32_t* r = &w[i * kRowWords];
+    const bool probed = stage == Stage::ClosestHit ? rowRayHits(i) : !rowRayHits(i);
+    if (!probed) {  // reached the other shader directly, which marks the payload itself
+      e.equal(i, "probe ran", 0, r[2]);
+      e.equalHex(i, "payload", stage == Stage::ClosestHit ? kRowMissMarker : kRowHitMarker | i, r[3]);
+      continue;
+    }
+    const uint32_t marker = stage == Stage::ClosestHit ? kRowMissMarker : kRowHitMarker | (i % kRowPrimitives);
+    e.equal(i, "probe ran", 1, r[2]);
+    e.equal(i, "state (IsHit | IsMiss << 1 | IsEmpty << 2)", stage == Stage::ClosestHit ? kStateMiss : kStateHit, r[0]);
+    e.equalHex(i, "incoming payload right after the execute", marker, r[1]);
+    e.equalHex(i, "payload back in ray generation", marker + kIncomingPayloadAdd, r[3]);
+  }
+  return e.result();
+}
+
+std::vector<Case> incomingPayloadFamily() {
+  std::vector<Case> cases;
+  // EXT only: spirv-val (SPIRV-Tools of this root) accepts an IncomingRayPayloadKHR operand for
+  // OpHitObjectExecuteShaderEXT but requires RayPayloadKHR for OpHitObjectExecuteShaderNV.
+  for (Dialect d : {Dialect::Ext})
+    for (Stage stage : {Stage::ClosestHit, Stage::Miss})
+      cases.push_back({std::string("ser.") + dialectName(d) + ".execute_incoming_payload." + stageName(stage),
+                       {Feature::RayTracingPipeline, dialectFeature(d)}, nullptr,
+                       [d, stage](Session& s) { return checkIncoming(s, d, stage); }});
+  return cases;
+}
+
+}  // namespace
+SER_FAMILY(incomingPayloadFamily);
+}  // namespace ser
