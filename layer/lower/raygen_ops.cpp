@@ -98,7 +98,7 @@ struct Lowerer {
     e.store(op(1), deserialize(e, words, pos, type, name));
   }
 
-  void unsupported(const std::string& why) { fail(name, why); }
+  [[noreturn]] void unsupported(const std::string& why) { fail(name, why); }
 
   // Returns false when `in` is not a SER instruction.
   bool run() {
