@@ -108,6 +108,18 @@ TEST(LowerSuitePipelines, TracePayloadInBothDialects) {
   }
 }
 
+// The newer row-scene families: record-from-query of a procedural commit, set-index on a miss object, execute
+// with the incoming payload (EXT only: spirv-val refuses the NV form's IncomingRayPayloadKHR).
+TEST(LowerSuitePipelines, QueryProceduralMissIndexAndIncomingPayload) {
+  using namespace ser;
+  std::vector<RowPipeline> pipelines;
+  for (QueryProcedural v : {QueryProcedural::Location2, QueryProcedural::SeveralLocations, QueryProcedural::HitKind})
+    pipelines.push_back(queryProceduralPipeline(v));
+  for (bool traced : {false, true}) pipelines.push_back(missSbtIndexPipeline(traced));
+  for (Stage stage : {Stage::ClosestHit, Stage::Miss}) pipelines.push_back(incomingPayloadPipeline(Dialect::Ext, stage));
+  for (const RowPipeline& p : pipelines) expectLowersCleanly(testutil::compileShaders(p.shaders()), p.name);
+}
+
 // The core twins use no SER: the lowering hands them back unchanged.
 TEST(LowerSuitePipelines, CoreTwinsAreLeftAlone) {
   using namespace ser;
