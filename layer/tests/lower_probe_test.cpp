@@ -116,7 +116,8 @@ TEST(LowerSuitePipelines, QueryProceduralMissIndexAndIncomingPayload) {
   for (QueryProcedural v : {QueryProcedural::Location2, QueryProcedural::SeveralLocations, QueryProcedural::HitKind})
     pipelines.push_back(queryProceduralPipeline(v));
   for (bool traced : {false, true}) pipelines.push_back(missSbtIndexPipeline(traced));
-  for (Stage stage : {Stage::ClosestHit, Stage::Miss}) pipelines.push_back(incomingPayloadPipeline(Dialect::Ext, stage));
+  for (Stage stage : {Stage::ClosestHit, Stage::Miss})
+    pipelines.push_back(incomingPayloadPipeline(Dialect::Ext, stage));
   for (const RowPipeline& p : pipelines) expectLowersCleanly(testutil::compileShaders(p.shaders()), p.name);
 }
 
