@@ -20,7 +20,8 @@ void fillEntry(const DeviceData& dev, uint32_t* entry, VkAccelerationStructureKH
   auto it = dev.accels.find(as);
   if (it == dev.accels.end()) return;
   putAddress(entry, it->second.address);
-  if (it->second.instances) putAddress(entry + 2, it->second.instances->address);
+  if (!it->second.instances) return;  // no copy: the entry holds no instance to read
+  putAddress(entry + 2, it->second.instances->address);
   entry[4] = it->second.instanceCount;
 }
 

@@ -92,12 +92,15 @@ VKAPI_ATTR void VKAPI_CALL CmdBuildAccelerationStructuresKHR(
     std::vector<PendingCopy> copies;
     for (uint32_t i = 0; i < n && cmd; ++i) {
       const VkAccelerationStructureBuildGeometryInfoKHR& info = infos[i];
-      if (info.type != VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR || info.geometryCount == 0) continue;
+      if (info.type != VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR) continue;
       AccelInfo& a = dev->accels[info.dstAccelerationStructure];
       a.type = VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR;
+      // The count is claimed only once the copy is queued: a failed build must not leave a count the copy
+      // does not hold (the shaders bound their instance reads by it).
+      a.instanceCount = 0;
+      if (info.geometryCount == 0) continue;
       const VkAccelerationStructureGeometryInstancesDataKHR& inst = geometry(info).geometry.instances;
       const uint32_t count = ranges[i][0].primitiveCount;
-      a.instanceCount = count;
       if (count == 0) continue;
       if (inst.arrayOfPointers) {
         cmd->fail("a top-level build with arrayOfPointers instance data is not supported");
@@ -114,6 +117,7 @@ VKAPI_ATTR void VKAPI_CALL CmdBuildAccelerationStructuresKHR(
       LayerBuffer* dst = ensureCopy(*dev, a, count, false);
       if (!dst) { cmd->fail("allocating the instance copy failed"); continue; }
       copies.push_back({srcBuffer, dst->buffer, {srcOffset, 0, bytes}});
+      a.instanceCount = count;
     }
     emitCopies(*dev, cb, copies);
   }
@@ -156,15 +160,17 @@ VKAPI_ATTR VkResult VKAPI_CALL BuildAccelerationStructuresKHR(
     std::lock_guard lock(dev->mu);
     for (uint32_t i = 0; i < n; ++i) {
       const VkAccelerationStructureBuildGeometryInfoKHR& info = infos[i];
-      if (info.type != VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR || info.geometryCount == 0) continue;
+      if (info.type != VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR) continue;
       AccelInfo& a = dev->accels[info.dstAccelerationStructure];
       a.type = VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR;
+      a.instanceCount = 0;  // claimed once the copy holds the instances (as in the device build)
+      if (info.geometryCount == 0) continue;
       const VkAccelerationStructureGeometryInstancesDataKHR& inst = geometry(info).geometry.instances;
       const uint32_t count = ranges[i][0].primitiveCount;
-      a.instanceCount = count;
       if (count == 0) continue;
       LayerBuffer* dst = ensureCopy(*dev, a, count, true);
       if (!dst) { layerMessage("allocating a host instance copy failed"); return VK_ERROR_OUT_OF_HOST_MEMORY; }
+      a.instanceCount = count;
       const char* base = static_cast<const char*>(inst.data.hostAddress) + ranges[i][0].primitiveOffset;
       for (uint32_t k = 0; k < count; ++k) {
         const void* src = inst.arrayOfPointers ? reinterpret_cast<const void* const*>(base)[k] : base + k * kInstanceBytes;

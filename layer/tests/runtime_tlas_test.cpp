@@ -103,6 +103,12 @@ TEST_F(RuntimeTlas, ArrayOfPointersInstancesFailTheCommandBuffer) {
   HostBuffer scratch;
   Accel tlas = buildAccel(cb, top, VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR, 1, 0, scratch);
   EXPECT_EQ(vkEndCommandBuffer(cb), VK_ERROR_UNKNOWN);
+  // The failed build claims no instance: a later dispatch must not bound its reads by a count the copy lacks.
+  auto getCopy = hook<GetInstanceCopy>("vkSerEmulationTestGetInstanceCopy");
+  ASSERT_NE(getCopy, nullptr);
+  uint32_t count = 99;
+  EXPECT_EQ(getCopy(device, tlas.as, &count, nullptr), VK_SUCCESS);
+  EXPECT_EQ(count, 0u);
   // The next recording starts clean.
   vkBeginCommandBuffer(cb, &bi);
   EXPECT_EQ(vkEndCommandBuffer(cb), VK_SUCCESS);
