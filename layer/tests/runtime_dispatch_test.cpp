@@ -59,37 +59,10 @@ class RuntimeDispatch : public RuntimeTest {
 
   // One triangle BLAS, a TLAS of three instances (custom index 100 + i); the instance buffer is freed.
   void buildScene() {
-    const float verts[9] = {-1, -1, 0, 1, -1, 0, 0, 1, 0};
-    HostBuffer vb = createBuffer(sizeof verts, VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR);
-    std::memcpy(vb.mapped, verts, sizeof verts);
-    VkAccelerationStructureGeometryKHR tri{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
-    tri.geometryType = VK_GEOMETRY_TYPE_TRIANGLES_KHR;
-    tri.geometry.triangles = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_TRIANGLES_DATA_KHR};
-    tri.geometry.triangles.vertexFormat = VK_FORMAT_R32G32B32_SFLOAT;
-    tri.geometry.triangles.vertexData.deviceAddress = vb.address;
-    tri.geometry.triangles.vertexStride = 12;
-    tri.geometry.triangles.maxVertex = 2;
-    tri.geometry.triangles.indexType = VK_INDEX_TYPE_NONE_KHR;
-    HostBuffer s1, s2;
-    submitAndWait([&](VkCommandBuffer cb) { blas = buildAccel(cb, tri, VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR, 1, 0, s1); });
-    HostBuffer inst = createBuffer(3 * 64, VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR);
-    auto* v = static_cast<VkAccelerationStructureInstanceKHR*>(inst.mapped);
-    for (uint32_t i = 0; i < 3; ++i) {
-      v[i] = {};
-      v[i].transform.matrix[0][0] = v[i].transform.matrix[1][1] = v[i].transform.matrix[2][2] = 1.0f;
-      v[i].instanceCustomIndex = 100 + i;
-      v[i].mask = 0xFF;
-      v[i].accelerationStructureReference = blas.address;
-    }
-    VkAccelerationStructureGeometryKHR top{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
-    top.geometryType = VK_GEOMETRY_TYPE_INSTANCES_KHR;
-    top.geometry.instances = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_INSTANCES_DATA_KHR};
-    top.geometry.instances.data.deviceAddress = inst.address;
-    submitAndWait([&](VkCommandBuffer cb) { tlas = buildAccel(cb, top, VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR, 3, 0, s2); });
-    destroy(inst);
-    destroy(vb);
-    destroy(s1);
-    destroy(s2);
+    blas = buildTriangleBlas();
+    const VkAccelerationStructureInstanceKHR instances[3] = {identityInstance(blas.address, 100), identityInstance(blas.address, 101),
+                                                             identityInstance(blas.address, 102)};
+    tlas = buildTlas(instances);
   }
 
   uint32_t pushOffset = 0;
@@ -101,75 +74,36 @@ TEST_F(RuntimeDispatch, DispatchInfoSideBufferAndSelector) {
   auto getSelector = hook<GetSelector>("vkSerEmulationTestGetSelector");
   ASSERT_TRUE(markLowered && getSelector) << "VK_SER_EMULATION_TEST_HOOKS=1 exposes the test hooks";
 
-  VkDescriptorSetLayoutBinding bindings[2] = {
-      {0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_RAYGEN_BIT_KHR},
-      {1, VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, 1, VK_SHADER_STAGE_RAYGEN_BIT_KHR}};
-  VkDescriptorSetLayoutCreateInfo dslci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-  dslci.bindingCount = 2;
-  dslci.pBindings = bindings;
   VkDescriptorSetLayout dsl;
-  ASSERT_EQ(vkCreateDescriptorSetLayout(device, &dslci, nullptr, &dsl), VK_SUCCESS);
+  ASSERT_EQ(createOutSetLayout(true, &dsl), VK_SUCCESS);
   // No push constant ranges: the layer adds the one its address needs.
-  VkPipelineLayoutCreateInfo plci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-  plci.setLayoutCount = 1;
-  plci.pSetLayouts = &dsl;
   VkPipelineLayout layout;
-  ASSERT_EQ(vkCreatePipelineLayout(device, &plci, nullptr, &layout), VK_SUCCESS);
+  ASSERT_EQ(createPipelineLayout(dsl, {}, &layout), VK_SUCCESS);
   std::string src = kReadDispatchInfo;
   src.replace(src.find("PUSH_OFFSET"), 11, std::to_string(pushOffset));
-  VkPipeline pipeline = createPipeline(layout, {{VK_SHADER_STAGE_RAYGEN_BIT_KHR, compile(src, VK_SHADER_STAGE_RAYGEN_BIT_KHR)}},
-                                       {group(VK_RAY_TRACING_SHADER_GROUP_TYPE_GENERAL_KHR, 0)});
+  VkPipeline pipeline = createRaygenPipeline(layout, compile(src, VK_SHADER_STAGE_RAYGEN_BIT_KHR));
   ASSERT_NE(pipeline, VK_NULL_HANDLE);
   // Entry 0 = set 0 binding 1; the TLAS list follows.
   const uint32_t asBinding[4] = {0, 1, 1, 0};
   ASSERT_EQ(markLowered(device, pipeline, layout, 1, asBinding, 1, VK_TRUE), VK_SUCCESS);
 
-  VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, 1}};
-  VkDescriptorPoolCreateInfo dpci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-  dpci.maxSets = 1;
-  dpci.poolSizeCount = 2;
-  dpci.pPoolSizes = sizes;
-  VkDescriptorPool dpool;
-  ASSERT_EQ(vkCreateDescriptorPool(device, &dpci, nullptr, &dpool), VK_SUCCESS);
-  VkDescriptorSetAllocateInfo dsai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-  dsai.descriptorPool = dpool;
-  dsai.descriptorSetCount = 1;
-  dsai.pSetLayouts = &dsl;
-  VkDescriptorSet set;
-  ASSERT_EQ(vkAllocateDescriptorSets(device, &dsai, &set), VK_SUCCESS);
   HostBuffer out = createBuffer(1024, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-  VkDescriptorBufferInfo dbi{out.buffer, 0, VK_WHOLE_SIZE};
-  VkWriteDescriptorSetAccelerationStructureKHR was{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET_ACCELERATION_STRUCTURE_KHR};
-  was.accelerationStructureCount = 1;
-  was.pAccelerationStructures = &tlas.as;
-  VkWriteDescriptorSet w[2] = {{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}, {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, &was}};
-  w[0].dstSet = set;
-  w[0].descriptorCount = 1;
-  w[0].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-  w[0].pBufferInfo = &dbi;
-  w[1].dstSet = set;
-  w[1].dstBinding = 1;
-  w[1].descriptorCount = 1;
-  w[1].descriptorType = VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR;
-  vkUpdateDescriptorSets(device, 2, w, 0, nullptr);
+  VkDescriptorPool dpool;
+  VkDescriptorSet set;
+  ASSERT_EQ(allocateOutSet(dsl, out, &tlas.as, &dpool, &set), VK_SUCCESS);
 
   // SBT: raygen record, then 2 miss records and 100 hit records (never reached: nothing is traced).
   const uint32_t hs = rtProps.shaderGroupHandleSize, base = rtProps.shaderGroupBaseAlignment;
   const uint32_t stride = (hs + rtProps.shaderGroupHandleAlignment - 1) / rtProps.shaderGroupHandleAlignment *
                           rtProps.shaderGroupHandleAlignment;
-  HostBuffer sbt = createBuffer(4 * base + 102 * stride, VK_BUFFER_USAGE_SHADER_BINDING_TABLE_BIT_KHR);
-  const VkDeviceAddress start = (sbt.address + base - 1) / base * base;
-  ASSERT_EQ(vkGetRayTracingShaderGroupHandlesKHR(device, pipeline, 0, 1, hs, static_cast<char*>(sbt.mapped) + (start - sbt.address)),
-            VK_SUCCESS);
+  Sbt sbt;
+  ASSERT_EQ(createSbt(pipeline, 1, 4 * base + 102 * stride, sbt), VK_SUCCESS);
+  const VkDeviceAddress start = sbt.start;
   const VkStridedDeviceAddressRegionKHR rgen{start, stride, stride}, miss{start + base, stride, 2 * stride},
       hit{start + 2 * base, stride, 100 * stride}, none{};
 
-  VkCommandBufferAllocateInfo cai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-  cai.commandPool = pool;
-  cai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  cai.commandBufferCount = 1;
   VkCommandBuffer cb;
-  ASSERT_EQ(vkAllocateCommandBuffers(device, &cai, &cb), VK_SUCCESS);
+  ASSERT_EQ(allocateCommandBuffer(&cb), VK_SUCCESS);
   // Twice through one command buffer: the second recording reuses the first one's side buffer (the reset
   // rewinds the layer's memory), so a zero mode array proves the layer's fill.
   for (int round = 0; round < 2; ++round) {
@@ -181,14 +115,9 @@ TEST_F(RuntimeDispatch, DispatchInfoSideBufferAndSelector) {
     vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, pipeline);
     vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, layout, 0, 1, &set, 0, nullptr);
     vkCmdTraceRaysKHR(cb, &rgen, &miss, &hit, &none, kRays, 1, 1);
-    VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER, nullptr, VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT};
-    vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+    hostReadBarrier(cb);
     ASSERT_EQ(vkEndCommandBuffer(cb), VK_SUCCESS);
-    VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-    si.commandBufferCount = 1;
-    si.pCommandBuffers = &cb;
-    ASSERT_EQ(vkQueueSubmit(queue, 1, &si, VK_NULL_HANDLE), VK_SUCCESS);
-    ASSERT_EQ(vkQueueWaitIdle(queue), VK_SUCCESS);
+    ASSERT_EQ(submitRecorded(cb), VK_SUCCESS);
 
     const auto* o = static_cast<const uint32_t*>(out.mapped);
     auto addr = [&](uint32_t word) { return VkDeviceAddress(o[word]) | VkDeviceAddress(o[word + 1]) << 32; };
@@ -221,12 +150,7 @@ TEST_F(RuntimeDispatch, DispatchInfoSideBufferAndSelector) {
     for (uint32_t i = 0; i < kRays; ++i) EXPECT_EQ(o[64 + i], 0u) << "mode of ray " << i;
   }
   vkFreeCommandBuffers(device, pool, 1, &cb);
-  destroy(sbt);
-  destroy(out);
-  vkDestroyDescriptorPool(device, dpool, nullptr);
-  vkDestroyPipeline(device, pipeline, nullptr);
-  vkDestroyPipelineLayout(device, layout, nullptr);
-  vkDestroyDescriptorSetLayout(device, dsl, nullptr);
+  destroyRaygen(sbt, out, dpool, pipeline, layout, dsl);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <glslang/SPIRV/GlslangToSpv.h>
 
 #include <cstring>
+#include <cstddef>
 #include <iostream>
 
 namespace serlayer::test {
@@ -92,17 +93,7 @@ void RuntimeTest::SetUp() {
                          VK_KHR_DEFERRED_HOST_OPERATIONS_EXTENSION_NAME,
                          VK_EXT_RAY_TRACING_INVOCATION_REORDER_EXTENSION_NAME,
                          VK_NV_RAY_TRACING_INVOCATION_REORDER_EXTENSION_NAME};
-  const float prio = 1.0f;
-  VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
-  qci.queueFamilyIndex = family;
-  qci.queueCount = 1;
-  qci.pQueuePriorities = &prio;
-  VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &v12};
-  dci.queueCreateInfoCount = 1;
-  dci.pQueueCreateInfos = &qci;
-  dci.enabledExtensionCount = 5;
-  dci.ppEnabledExtensionNames = dexts;
-  ASSERT_EQ(vkCreateDevice(physical, &dci, nullptr, &device), VK_SUCCESS);
+  ASSERT_EQ(createDevice(&v12, dexts, &device), VK_SUCCESS);
   volkLoadDevice(device);
   vkGetDeviceQueue(device, family, 0, &queue);
   VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
@@ -113,6 +104,20 @@ void RuntimeTest::SetUp() {
   VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &rtProps};
   vkGetPhysicalDeviceProperties2(physical, &p2);
   validationErrors = 0;
+}
+
+VkResult RuntimeTest::createDevice(const void* next, std::span<const char* const> extensions, VkDevice* out) {
+  const float prio = 1.0f;
+  VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+  qci.queueFamilyIndex = family;
+  qci.queueCount = 1;
+  qci.pQueuePriorities = &prio;
+  VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, next};
+  dci.queueCreateInfoCount = 1;
+  dci.pQueueCreateInfos = &qci;
+  dci.enabledExtensionCount = uint32_t(extensions.size());
+  dci.ppEnabledExtensionNames = extensions.data();
+  return vkCreateDevice(physical, &dci, nullptr, out);
 }
 
 void RuntimeTest::TearDown() {
@@ -162,23 +167,31 @@ void RuntimeTest::destroy(HostBuffer& b) {
   b = {};
 }
 
-void RuntimeTest::submitAndWait(const std::function<void(VkCommandBuffer)>& fn) {
+VkResult RuntimeTest::allocateCommandBuffer(VkCommandBuffer* cb) {
   VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
   ai.commandPool = pool;
   ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
   ai.commandBufferCount = 1;
+  return vkAllocateCommandBuffers(device, &ai, cb);
+}
+
+VkResult RuntimeTest::submitRecorded(VkCommandBuffer cb) {
+  VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  si.commandBufferCount = 1;
+  si.pCommandBuffers = &cb;
+  if (VkResult r = vkQueueSubmit(queue, 1, &si, VK_NULL_HANDLE); r != VK_SUCCESS) return r;
+  return vkQueueWaitIdle(queue);
+}
+
+void RuntimeTest::submitAndWait(const std::function<void(VkCommandBuffer)>& fn) {
   VkCommandBuffer cb;
-  ASSERT_EQ(vkAllocateCommandBuffers(device, &ai, &cb), VK_SUCCESS);
+  ASSERT_EQ(allocateCommandBuffer(&cb), VK_SUCCESS);
   VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
   vkBeginCommandBuffer(cb, &bi);
   fn(cb);
   ASSERT_EQ(vkEndCommandBuffer(cb), VK_SUCCESS);
-  VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-  si.commandBufferCount = 1;
-  si.pCommandBuffers = &cb;
-  ASSERT_EQ(vkQueueSubmit(queue, 1, &si, VK_NULL_HANDLE), VK_SUCCESS);
-  ASSERT_EQ(vkQueueWaitIdle(queue), VK_SUCCESS);
+  ASSERT_EQ(submitRecorded(cb), VK_SUCCESS);
   vkFreeCommandBuffers(device, pool, 1, &cb);
 }
 
@@ -255,6 +268,135 @@ VkRayTracingShaderGroupCreateInfoKHR RuntimeTest::group(VkRayTracingShaderGroupT
 void RuntimeTest::destroyAccel(Accel& a) {
   vkDestroyAccelerationStructureKHR(device, a.as, nullptr);
   destroy(a.storage);
+}
+
+Accel RuntimeTest::buildTriangleBlas() {
+  const float verts[9] = {-1, -1, 0, 1, -1, 0, 0, 1, 0};
+  HostBuffer vb = createBuffer(sizeof verts, VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR);
+  std::memcpy(vb.mapped, verts, sizeof verts);
+  VkAccelerationStructureGeometryKHR tri{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
+  tri.geometryType = VK_GEOMETRY_TYPE_TRIANGLES_KHR;
+  tri.geometry.triangles = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_TRIANGLES_DATA_KHR};
+  tri.geometry.triangles.vertexFormat = VK_FORMAT_R32G32B32_SFLOAT;
+  tri.geometry.triangles.vertexData.deviceAddress = vb.address;
+  tri.geometry.triangles.vertexStride = 12;
+  tri.geometry.triangles.maxVertex = 2;
+  tri.geometry.triangles.indexType = VK_INDEX_TYPE_NONE_KHR;
+  HostBuffer scratch;
+  Accel blas;
+  submitAndWait([&](VkCommandBuffer cb) { blas = buildAccel(cb, tri, VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR, 1, 0, scratch); });
+  destroy(scratch);
+  destroy(vb);
+  return blas;
+}
+
+Accel RuntimeTest::buildTlas(std::span<const VkAccelerationStructureInstanceKHR> instances, uint32_t first) {
+  HostBuffer inst = createBuffer(instances.size_bytes(), VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR);
+  std::memcpy(inst.mapped, instances.data(), instances.size_bytes());
+  VkAccelerationStructureGeometryKHR top{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
+  top.geometryType = VK_GEOMETRY_TYPE_INSTANCES_KHR;
+  top.geometry.instances = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_INSTANCES_DATA_KHR};
+  top.geometry.instances.data.deviceAddress = inst.address;
+  HostBuffer scratch;
+  Accel tlas;
+  submitAndWait([&](VkCommandBuffer cb) {
+    tlas = buildAccel(cb, top, VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR, uint32_t(instances.size()) - first,
+                      first * uint32_t(sizeof(VkAccelerationStructureInstanceKHR)), scratch);
+  });
+  destroy(inst);
+  destroy(scratch);
+  return tlas;
+}
+
+VkAccelerationStructureInstanceKHR RuntimeTest::identityInstance(VkDeviceAddress blas, uint32_t customIndex, float x) {
+  VkAccelerationStructureInstanceKHR v{};
+  v.transform.matrix[0][0] = v.transform.matrix[1][1] = v.transform.matrix[2][2] = 1.0f;
+  v.transform.matrix[0][3] = x;
+  v.instanceCustomIndex = customIndex;
+  v.mask = 0xFF;
+  v.accelerationStructureReference = blas;
+  return v;
+}
+
+VkResult RuntimeTest::createOutSetLayout(bool tlas, VkDescriptorSetLayout* dsl) {
+  const VkDescriptorSetLayoutBinding bindings[2] = {
+      {0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_RAYGEN_BIT_KHR},
+      {1, VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, 1, VK_SHADER_STAGE_RAYGEN_BIT_KHR}};
+  VkDescriptorSetLayoutCreateInfo dslci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  dslci.bindingCount = tlas ? 2 : 1;
+  dslci.pBindings = bindings;
+  return vkCreateDescriptorSetLayout(device, &dslci, nullptr, dsl);
+}
+
+VkResult RuntimeTest::allocateOutSet(VkDescriptorSetLayout dsl, const HostBuffer& out, const VkAccelerationStructureKHR* tlas,
+                                     VkDescriptorPool* pool, VkDescriptorSet* set) {
+  const uint32_t n = tlas ? 2 : 1;
+  const VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, 1}};
+  VkDescriptorPoolCreateInfo dpci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  dpci.maxSets = 1;
+  dpci.poolSizeCount = n;
+  dpci.pPoolSizes = sizes;
+  if (VkResult r = vkCreateDescriptorPool(device, &dpci, nullptr, pool); r != VK_SUCCESS) return r;
+  VkDescriptorSetAllocateInfo dsai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+  dsai.descriptorPool = *pool;
+  dsai.descriptorSetCount = 1;
+  dsai.pSetLayouts = &dsl;
+  if (VkResult r = vkAllocateDescriptorSets(device, &dsai, set); r != VK_SUCCESS) return r;
+  const VkDescriptorBufferInfo dbi{out.buffer, 0, VK_WHOLE_SIZE};
+  VkWriteDescriptorSetAccelerationStructureKHR was{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET_ACCELERATION_STRUCTURE_KHR};
+  was.accelerationStructureCount = 1;
+  was.pAccelerationStructures = tlas;
+  VkWriteDescriptorSet w[2] = {{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}, {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, &was}};
+  w[0].dstSet = *set;
+  w[0].descriptorCount = 1;
+  w[0].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  w[0].pBufferInfo = &dbi;
+  w[1].dstSet = *set;
+  w[1].dstBinding = 1;
+  w[1].descriptorCount = 1;
+  w[1].descriptorType = VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR;
+  vkUpdateDescriptorSets(device, n, w, 0, nullptr);
+  return VK_SUCCESS;
+}
+
+VkResult RuntimeTest::createPipelineLayout(VkDescriptorSetLayout dsl, const std::vector<VkPushConstantRange>& ranges,
+                                           VkPipelineLayout* layout) {
+  VkPipelineLayoutCreateInfo plci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  plci.setLayoutCount = 1;
+  plci.pSetLayouts = &dsl;
+  plci.pushConstantRangeCount = uint32_t(ranges.size());
+  plci.pPushConstantRanges = ranges.data();
+  return vkCreatePipelineLayout(device, &plci, nullptr, layout);
+}
+
+VkPipeline RuntimeTest::createRaygenPipeline(VkPipelineLayout layout, const std::vector<uint32_t>& raygen) {
+  return createPipeline(layout, {{VK_SHADER_STAGE_RAYGEN_BIT_KHR, raygen}}, {group(VK_RAY_TRACING_SHADER_GROUP_TYPE_GENERAL_KHR, 0)});
+}
+
+VkResult RuntimeTest::createSbt(VkPipeline pipeline, uint32_t groups, VkDeviceSize size, Sbt& sbt) {
+  const uint32_t hs = rtProps.shaderGroupHandleSize, base = rtProps.shaderGroupBaseAlignment;
+  sbt.buffer = createBuffer(size, VK_BUFFER_USAGE_SHADER_BINDING_TABLE_BIT_KHR);
+  sbt.start = (sbt.buffer.address + base - 1) / base * base;
+  std::vector<uint8_t> handles(std::size_t(groups) * hs);
+  const VkResult r = vkGetRayTracingShaderGroupHandlesKHR(device, pipeline, 0, groups, handles.size(), handles.data());
+  auto* bytes = static_cast<uint8_t*>(sbt.buffer.mapped) + (sbt.start - sbt.buffer.address);
+  for (uint32_t g = 0; g < groups; ++g) std::memcpy(bytes + g * base, &handles[g * hs], hs);
+  return r;
+}
+
+void RuntimeTest::hostReadBarrier(VkCommandBuffer cb) {
+  VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER, nullptr, VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT};
+  vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+}
+
+void RuntimeTest::destroyRaygen(Sbt& sbt, HostBuffer& out, VkDescriptorPool dpool, VkPipeline pipeline,
+                                VkPipelineLayout layout, VkDescriptorSetLayout dsl) {
+  destroy(sbt.buffer);
+  destroy(out);
+  vkDestroyDescriptorPool(device, dpool, nullptr);
+  vkDestroyPipeline(device, pipeline, nullptr);
+  vkDestroyPipelineLayout(device, layout, nullptr);
+  vkDestroyDescriptorSetLayout(device, dsl, nullptr);
 }
 
 std::vector<uint32_t> RuntimeTest::compile(const std::string& glsl, VkShaderStageFlagBits stage) {

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -38,10 +39,40 @@ class RuntimeTest : public ::testing::Test {
   void destroy(HostBuffer& b);
   // Records with fn into a fresh command buffer, submits and waits.
   void submitAndWait(const std::function<void(VkCommandBuffer)>& fn);
+  // One primary command buffer from pool.
+  VkResult allocateCommandBuffer(VkCommandBuffer* cb);
+  // Submits the ended cb alone and waits for the queue.
+  VkResult submitRecorded(VkCommandBuffer cb);
   // Sizes, creates and records the build of one AS; the caller frees scratch after the submit.
   Accel buildAccel(VkCommandBuffer cb, const VkAccelerationStructureGeometryKHR& geometry,
                    VkAccelerationStructureTypeKHR type, uint32_t count, uint32_t primitiveOffset, HostBuffer& scratch);
   void destroyAccel(Accel& a);
+  // A BLAS of one triangle (-1,-1,0) (1,-1,0) (0,1,0), built and waited for; its inputs are freed.
+  Accel buildTriangleBlas();
+  // A TLAS of instances[first..], built from an instance buffer holding all of them (primitiveOffset
+  // skips the first ones) and waited for; the instance buffer is freed right after the build.
+  Accel buildTlas(std::span<const VkAccelerationStructureInstanceKHR> instances, uint32_t first = 0);
+  // Identity transform moved to x, mask 0xFF, no flags, SBT offset 0.
+  static VkAccelerationStructureInstanceKHR identityInstance(VkDeviceAddress blas, uint32_t customIndex, float x = 0.0f);
+  // Raygen-stage set layout: a storage buffer at binding 0 and, with tlas, an acceleration structure at 1.
+  VkResult createOutSetLayout(bool tlas, VkDescriptorSetLayout* dsl);
+  // One set of such a layout from a fresh pool, binding 0 = out and (when given) binding 1 = *tlas.
+  VkResult allocateOutSet(VkDescriptorSetLayout dsl, const HostBuffer& out, const VkAccelerationStructureKHR* tlas,
+                          VkDescriptorPool* pool, VkDescriptorSet* set);
+  VkResult createPipelineLayout(VkDescriptorSetLayout dsl, const std::vector<VkPushConstantRange>& ranges,
+                                VkPipelineLayout* layout);
+  // A pipeline of one raygen shader (group 0).
+  VkPipeline createRaygenPipeline(VkPipelineLayout layout, const std::vector<uint32_t>& raygen);
+  struct Sbt { HostBuffer buffer; VkDeviceAddress start = 0; };
+  // A buffer of size bytes; group g's handle at start + g * shaderGroupBaseAlignment (start aligned).
+  VkResult createSbt(VkPipeline pipeline, uint32_t groups, VkDeviceSize size, Sbt& sbt);
+  // Shader writes before host reads.
+  static void hostReadBarrier(VkCommandBuffer cb);
+  // Frees what a raygen test made, in this order.
+  void destroyRaygen(Sbt& sbt, HostBuffer& out, VkDescriptorPool dpool, VkPipeline pipeline, VkPipelineLayout layout,
+                     VkDescriptorSetLayout dsl);
+  // vkCreateDevice on physical with one queue of family, the extensions and the feature chain next.
+  VkResult createDevice(const void* next, std::span<const char* const> extensions, VkDevice* out);
   struct ShaderStage { VkShaderStageFlagBits stage; std::vector<uint32_t> spirv; };
   // A pipeline of the stages (entry points "main"), recursion depth 1; the modules are destroyed again.
   VkPipeline createPipeline(VkPipelineLayout layout, const std::vector<ShaderStage>& stages,

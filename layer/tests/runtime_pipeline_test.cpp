@@ -76,12 +76,8 @@ void main() { v[gl_LaunchIDEXT.x] = gl_LaunchIDEXT.x * 3u + add; })";
   VkShaderModule module;
   ASSERT_EQ(vkCreateShaderModule(device, &smci, nullptr, &module), VK_SUCCESS);
 
-  VkDescriptorSetLayoutBinding b{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_RAYGEN_BIT_KHR};
-  VkDescriptorSetLayoutCreateInfo dslci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-  dslci.bindingCount = 1;
-  dslci.pBindings = &b;
   VkDescriptorSetLayout dsl;
-  ASSERT_EQ(vkCreateDescriptorSetLayout(device, &dslci, nullptr, &dsl), VK_SUCCESS);
+  ASSERT_EQ(createOutSetLayout(false, &dsl), VK_SUCCESS);
   VkPipelineLayout layout = makeLayout(device, {{VK_SHADER_STAGE_RAYGEN_BIT_KHR, 0, 4}}, dsl);
 
   VkPipelineShaderStageCreateInfo stage{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
@@ -105,34 +101,15 @@ void main() { v[gl_LaunchIDEXT.x] = gl_LaunchIDEXT.x * 3u + add; })";
 
   const uint32_t handleSize = rtProps.shaderGroupHandleSize;
   const uint32_t base = rtProps.shaderGroupBaseAlignment;
-  HostBuffer sbt = createBuffer(handleSize + base, VK_BUFFER_USAGE_SHADER_BINDING_TABLE_BIT_KHR);
-  const VkDeviceAddress rgenAddr = (sbt.address + base - 1) / base * base;
-  ASSERT_EQ(vkGetRayTracingShaderGroupHandlesKHR(device, pipeline, 0, 1, handleSize,
-                                                 static_cast<char*>(sbt.mapped) + (rgenAddr - sbt.address)),
-            VK_SUCCESS);
+  Sbt sbt;
+  ASSERT_EQ(createSbt(pipeline, 1, handleSize + base, sbt), VK_SUCCESS);
+  const VkDeviceAddress rgenAddr = sbt.start;
   constexpr uint32_t kRays = 16;
   HostBuffer out = createBuffer(kRays * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
 
-  VkDescriptorPoolSize ps{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1};
-  VkDescriptorPoolCreateInfo dpci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-  dpci.maxSets = 1;
-  dpci.poolSizeCount = 1;
-  dpci.pPoolSizes = &ps;
   VkDescriptorPool dpool;
-  ASSERT_EQ(vkCreateDescriptorPool(device, &dpci, nullptr, &dpool), VK_SUCCESS);
-  VkDescriptorSetAllocateInfo dsai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-  dsai.descriptorPool = dpool;
-  dsai.descriptorSetCount = 1;
-  dsai.pSetLayouts = &dsl;
   VkDescriptorSet set;
-  ASSERT_EQ(vkAllocateDescriptorSets(device, &dsai, &set), VK_SUCCESS);
-  VkDescriptorBufferInfo dbi{out.buffer, 0, VK_WHOLE_SIZE};
-  VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-  w.dstSet = set;
-  w.descriptorCount = 1;
-  w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-  w.pBufferInfo = &dbi;
-  vkUpdateDescriptorSets(device, 1, &w, 0, nullptr);
+  ASSERT_EQ(allocateOutSet(dsl, out, nullptr, &dpool, &set), VK_SUCCESS);
 
   submitAndWait([&](VkCommandBuffer cb) {
     const uint32_t add = 7;
@@ -142,19 +119,12 @@ void main() { v[gl_LaunchIDEXT.x] = gl_LaunchIDEXT.x * 3u + add; })";
     vkCmdPushConstants(cb, layout, VK_SHADER_STAGE_RAYGEN_BIT_KHR, 0, 4, &add);
     const VkStridedDeviceAddressRegionKHR rgenRegion{rgenAddr, handleSize, handleSize}, empty{};
     vkCmdTraceRaysKHR(cb, &rgenRegion, &empty, &empty, &empty, kRays, 1, 1);
-    VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER, nullptr, VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT};
-    vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0,
-                         nullptr, 0, nullptr);
+    hostReadBarrier(cb);
   });
   const auto* v = static_cast<const uint32_t*>(out.mapped);
   for (uint32_t i = 0; i < kRays; ++i) EXPECT_EQ(v[i], i * 3 + 7) << "ray " << i;
 
-  vkDestroyDescriptorPool(device, dpool, nullptr);
-  destroy(out);
-  destroy(sbt);
-  vkDestroyPipeline(device, pipeline, nullptr);
-  vkDestroyPipelineLayout(device, layout, nullptr);
-  vkDestroyDescriptorSetLayout(device, dsl, nullptr);
+  destroyRaygen(sbt, out, dpool, pipeline, layout, dsl);
   vkDestroyShaderModule(device, module, nullptr);
 }
 

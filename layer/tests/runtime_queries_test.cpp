@@ -90,18 +90,8 @@ TEST_F(RuntimeQueries, DeviceWithSerFeaturesEnabledIsCreated) {
   const char* exts[] = {VK_KHR_RAY_TRACING_PIPELINE_EXTENSION_NAME, VK_KHR_ACCELERATION_STRUCTURE_EXTENSION_NAME,
                         VK_KHR_DEFERRED_HOST_OPERATIONS_EXTENSION_NAME,
                         VK_EXT_RAY_TRACING_INVOCATION_REORDER_EXTENSION_NAME};
-  const float prio = 1.0f;
-  VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
-  qci.queueFamilyIndex = family;
-  qci.queueCount = 1;
-  qci.pQueuePriorities = &prio;
-  VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &rt};
-  dci.queueCreateInfoCount = 1;
-  dci.pQueueCreateInfos = &qci;
-  dci.enabledExtensionCount = 4;
-  dci.ppEnabledExtensionNames = exts;
   VkDevice second = VK_NULL_HANDLE;
-  ASSERT_EQ(vkCreateDevice(physical, &dci, nullptr, &second), VK_SUCCESS);
+  ASSERT_EQ(createDevice(&rt, exts, &second), VK_SUCCESS);
   EXPECT_EQ(rt.pNext, &as) << "the application's chain is left alone";
   EXPECT_EQ(as.pNext, &ext);
   VolkDeviceTable t;

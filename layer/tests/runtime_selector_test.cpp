@@ -65,12 +65,11 @@ TEST_F(RuntimeSelector, ExecuteRayReachesInstanceAndRecord) {
   VkPipelineLayoutCreateInfo empty{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
   VkPipelineLayout emptyLayout;
   ASSERT_EQ(vkCreatePipelineLayout(device, &empty, nullptr, &emptyLayout), VK_SUCCESS);
-  VkPipeline trigger = createPipeline(emptyLayout, {{VK_SHADER_STAGE_RAYGEN_BIT_KHR, compile(kNothing, VK_SHADER_STAGE_RAYGEN_BIT_KHR)}},
-                                      {group(VK_RAY_TRACING_SHADER_GROUP_TYPE_GENERAL_KHR, 0)});
+  VkPipeline trigger = createRaygenPipeline(emptyLayout, compile(kNothing, VK_SHADER_STAGE_RAYGEN_BIT_KHR));
   ASSERT_EQ(markLowered(device, trigger, emptyLayout, 0, nullptr, 0, VK_FALSE), VK_SUCCESS);
-  HostBuffer triggerSbt = createBuffer(hs + base, VK_BUFFER_USAGE_SHADER_BINDING_TABLE_BIT_KHR);
-  const VkDeviceAddress triggerStart = (triggerSbt.address + base - 1) / base * base;
-  vkGetRayTracingShaderGroupHandlesKHR(device, trigger, 0, 1, hs, static_cast<char*>(triggerSbt.mapped) + (triggerStart - triggerSbt.address));
+  Sbt triggerSbt;
+  createSbt(trigger, 1, hs + base, triggerSbt);
+  const VkDeviceAddress triggerStart = triggerSbt.start;
   submitAndWait([&](VkCommandBuffer cb) {
     vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, trigger);
     const VkStridedDeviceAddressRegionKHR rgen{triggerStart, hs, hs}, none{};
@@ -83,22 +82,10 @@ TEST_F(RuntimeSelector, ExecuteRayReachesInstanceAndRecord) {
   ASSERT_EQ(records, kRecords);
 
   // 2. An ordinary pipeline: raygen, miss, a triangle hit group and a procedural one.
-  VkDescriptorSetLayoutBinding bindings[2] = {
-      {0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_RAYGEN_BIT_KHR},
-      {1, VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, 1, VK_SHADER_STAGE_RAYGEN_BIT_KHR}};
-  VkDescriptorSetLayoutCreateInfo dslci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-  dslci.bindingCount = 2;
-  dslci.pBindings = bindings;
   VkDescriptorSetLayout dsl;
-  ASSERT_EQ(vkCreateDescriptorSetLayout(device, &dslci, nullptr, &dsl), VK_SUCCESS);
-  VkPushConstantRange range{VK_SHADER_STAGE_RAYGEN_BIT_KHR, 0, 4};
-  VkPipelineLayoutCreateInfo plci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-  plci.setLayoutCount = 1;
-  plci.pSetLayouts = &dsl;
-  plci.pushConstantRangeCount = 1;
-  plci.pPushConstantRanges = &range;
+  ASSERT_EQ(createOutSetLayout(true, &dsl), VK_SUCCESS);
   VkPipelineLayout layout;
-  ASSERT_EQ(vkCreatePipelineLayout(device, &plci, nullptr, &layout), VK_SUCCESS);
+  ASSERT_EQ(createPipelineLayout(dsl, {{VK_SHADER_STAGE_RAYGEN_BIT_KHR, 0, 4}}, &layout), VK_SUCCESS);
   const auto G = VK_RAY_TRACING_SHADER_GROUP_TYPE_GENERAL_KHR;
   VkPipeline pipeline = createPipeline(
       layout,
@@ -130,33 +117,9 @@ TEST_F(RuntimeSelector, ExecuteRayReachesInstanceAndRecord) {
 
   HostBuffer out = createBuffer(4 * kRecords * 2 * 2, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
   std::memset(out.mapped, 0, out.size);
-  VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}, {VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, 1}};
-  VkDescriptorPoolCreateInfo dpci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-  dpci.maxSets = 1;
-  dpci.poolSizeCount = 2;
-  dpci.pPoolSizes = sizes;
   VkDescriptorPool dpool;
-  ASSERT_EQ(vkCreateDescriptorPool(device, &dpci, nullptr, &dpool), VK_SUCCESS);
-  VkDescriptorSetAllocateInfo dsai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-  dsai.descriptorPool = dpool;
-  dsai.descriptorSetCount = 1;
-  dsai.pSetLayouts = &dsl;
   VkDescriptorSet set;
-  ASSERT_EQ(vkAllocateDescriptorSets(device, &dsai, &set), VK_SUCCESS);
-  VkDescriptorBufferInfo dbi{out.buffer, 0, VK_WHOLE_SIZE};
-  VkWriteDescriptorSetAccelerationStructureKHR was{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET_ACCELERATION_STRUCTURE_KHR};
-  was.accelerationStructureCount = 1;
-  was.pAccelerationStructures = &selector;
-  VkWriteDescriptorSet w[2] = {{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}, {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET, &was}};
-  w[0].dstSet = set;
-  w[0].descriptorCount = 1;
-  w[0].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-  w[0].pBufferInfo = &dbi;
-  w[1].dstSet = set;
-  w[1].dstBinding = 1;
-  w[1].descriptorCount = 1;
-  w[1].descriptorType = VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR;
-  vkUpdateDescriptorSets(device, 2, w, 0, nullptr);
+  ASSERT_EQ(allocateOutSet(dsl, out, &selector, &dpool, &set), VK_SUCCESS);
 
   submitAndWait([&](VkCommandBuffer cb) {
     vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, pipeline);
@@ -168,8 +131,7 @@ TEST_F(RuntimeSelector, ExecuteRayReachesInstanceAndRecord) {
       vkCmdPushConstants(cb, layout, VK_SHADER_STAGE_RAYGEN_BIT_KHR, 0, 4, &parity);
       vkCmdTraceRaysKHR(cb, &rgen, &miss, &hit, &none, kRecords, 1, 1);
     }
-    VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER, nullptr, VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT};
-    vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_RAY_TRACING_SHADER_BIT_KHR, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+    hostReadBarrier(cb);
   });
   const auto* o = static_cast<const uint32_t*>(out.mapped);
   for (uint32_t c = 0; c < 2 * kRecords; ++c) {
@@ -183,15 +145,10 @@ TEST_F(RuntimeSelector, ExecuteRayReachesInstanceAndRecord) {
     else EXPECT_TRUE(hitKind == 0xFE || hitKind == 0xFF) << hitKind;
   }
 
-  destroy(out);
   destroy(sbt);
-  destroy(triggerSbt);
-  vkDestroyDescriptorPool(device, dpool, nullptr);
-  vkDestroyPipeline(device, pipeline, nullptr);
+  destroyRaygen(triggerSbt, out, dpool, pipeline, layout, dsl);
   vkDestroyPipeline(device, trigger, nullptr);
-  vkDestroyPipelineLayout(device, layout, nullptr);
   vkDestroyPipelineLayout(device, emptyLayout, nullptr);
-  vkDestroyDescriptorSetLayout(device, dsl, nullptr);
 }
 
 }  // namespace

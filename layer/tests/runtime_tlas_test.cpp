@@ -28,43 +28,16 @@ TEST_F(RuntimeTlas, BuildLeavesInstanceCopyAfterTheInstanceBufferIsFreed) {
   auto getCopy = hook<GetInstanceCopy>("vkSerEmulationTestGetInstanceCopy");
   ASSERT_NE(getCopy, nullptr) << "VK_SER_EMULATION_TEST_HOOKS=1 exposes the test hooks";
 
-  const float verts[9] = {-1, -1, 0, 1, -1, 0, 0, 1, 0};
-  HostBuffer vb = createBuffer(sizeof verts, VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR);
-  std::memcpy(vb.mapped, verts, sizeof verts);
-  VkAccelerationStructureGeometryKHR tri{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
-  tri.geometryType = VK_GEOMETRY_TYPE_TRIANGLES_KHR;
-  tri.geometry.triangles = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_TRIANGLES_DATA_KHR};
-  tri.geometry.triangles.vertexFormat = VK_FORMAT_R32G32B32_SFLOAT;
-  tri.geometry.triangles.vertexData.deviceAddress = vb.address;
-  tri.geometry.triangles.vertexStride = 12;
-  tri.geometry.triangles.maxVertex = 2;
-  tri.geometry.triangles.indexType = VK_INDEX_TYPE_NONE_KHR;
-
   // Two builds: a small one from an offset into the buffer, then one larger than the layer's first copy
   // (64 instances), which must grow it.
   for (const uint32_t count : {3u, 100u}) {
     SCOPED_TRACE(count);
-    HostBuffer blasScratch, tlasScratch;
-    Accel blas, tlas;
-    std::vector<VkAccelerationStructureInstanceKHR> expected;
-    submitAndWait([&](VkCommandBuffer cb) {
-      blas = buildAccel(cb, tri, VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR, 1, 0, blasScratch);
-    });
+    Accel blas = buildTriangleBlas();
     // One instance before the range: primitiveOffset skips it (it must be a multiple of 16 bytes).
-    HostBuffer instances = createBuffer((count + 1) * sizeof(VkAccelerationStructureInstanceKHR),
-                                        VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR);
-    auto* inst = static_cast<VkAccelerationStructureInstanceKHR*>(instances.mapped);
+    std::vector<VkAccelerationStructureInstanceKHR> inst(count + 1);
     for (uint32_t i = 0; i <= count; ++i) inst[i] = makeInstance(i, blas.address);
-    expected.assign(inst + 1, inst + 1 + count);
-    VkAccelerationStructureGeometryKHR top{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
-    top.geometryType = VK_GEOMETRY_TYPE_INSTANCES_KHR;
-    top.geometry.instances = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_INSTANCES_DATA_KHR};
-    top.geometry.instances.data.deviceAddress = instances.address;
-    submitAndWait([&](VkCommandBuffer cb) {
-      tlas = buildAccel(cb, top, VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR, count,
-                   sizeof(VkAccelerationStructureInstanceKHR), tlasScratch);
-    });
-    destroy(instances);  // what the suite does right after the build
+    const std::vector<VkAccelerationStructureInstanceKHR> expected(inst.begin() + 1, inst.end());
+    Accel tlas = buildTlas(inst, 1);  // frees the instance buffer right after the build, as the suite does
 
     uint32_t n = 0;
     ASSERT_EQ(getCopy(device, tlas.as, &n, nullptr), VK_SUCCESS);
@@ -76,10 +49,7 @@ TEST_F(RuntimeTlas, BuildLeavesInstanceCopyAfterTheInstanceBufferIsFreed) {
 
     destroyAccel(tlas);
     destroyAccel(blas);
-    destroy(blasScratch);
-    destroy(tlasScratch);
   }
-  destroy(vb);
 }
 
 TEST_F(RuntimeTlas, ArrayOfPointersInstancesFailTheCommandBuffer) {
@@ -92,12 +62,8 @@ TEST_F(RuntimeTlas, ArrayOfPointersInstancesFailTheCommandBuffer) {
   top.geometry.instances = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_INSTANCES_DATA_KHR};
   top.geometry.instances.arrayOfPointers = VK_TRUE;
   top.geometry.instances.data.deviceAddress = pointers.address;
-  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-  ai.commandPool = pool;
-  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  ai.commandBufferCount = 1;
   VkCommandBuffer cb;
-  ASSERT_EQ(vkAllocateCommandBuffers(device, &ai, &cb), VK_SUCCESS);
+  ASSERT_EQ(allocateCommandBuffer(&cb), VK_SUCCESS);
   VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   vkBeginCommandBuffer(cb, &bi);
   HostBuffer scratch;
