@@ -227,6 +227,23 @@ void reorderCode(ProbeReorder r, std::string& construct, std::string& reorder, s
   }
 }
 
+std::vector<ProbeKey> allProbeKeys() {
+  std::vector<ProbeKey> keys;
+  for (Dialect d : {Dialect::Ext, Dialect::Nv})
+    for (Construct c : {Construct::Trace, Construct::RecordMiss, Construct::RecordEmpty, Construct::RecordHit,
+                        Construct::RecordHitWithIndex, Construct::TraceSetSbtIndex, Construct::FromQuery,
+                        Construct::FromQueryHitKind})
+      for (Stage s : {Stage::Raygen, Stage::ClosestHit, Stage::Miss})
+        if (constructExists(d, c)) keys.push_back({d, c, s});
+  // Reorders and the fused forms: ray generation only, on traced objects.
+  for (Dialect d : {Dialect::Ext, Dialect::Nv})
+    for (ProbeReorder r : kProbeReorders)
+      if (probeReorderExists(d, r)) keys.push_back({d, Construct::Trace, Stage::Raygen, r});
+  // Execute with a payload of another type and location.
+  for (Dialect d : {Dialect::Ext, Dialect::Nv}) keys.push_back({d, Construct::Trace, Stage::Raygen, ProbeReorder::None, true});
+  return keys;
+}
+
 std::vector<ProbeShader> probeShaders(const ProbeKey& key) {
   std::string construct = constructCode(key.construct), reorder, execute;
   reorderCode(key.reorder, construct, reorder, execute);

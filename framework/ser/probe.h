@@ -151,6 +151,9 @@ struct ProbeShader {
   Substitutions subs;
 };
 std::vector<ProbeShader> probeShaders(const ProbeKey& key);
+// Every probe pipeline of both dialects (each construct and stage, reorder form, other-payload execute): what
+// the compile tests and the layer's lowering tests go through.
+std::vector<ProbeKey> allProbeKeys();
 uint32_t probeRecursionDepth(const ProbeKey& key);
 
 // Runs the probe over every ray of `scene` (record-hit inputs from `inputs`, one per ray). The result is

@@ -16,25 +16,7 @@ TEST_P(ProbeCompile, EveryModuleCompilesAndValidates) {
     EXPECT_NO_THROW(compileGlsl(instantiateFile(s.file, s.subs), s.stage, s.file)) << s.file;
 }
 
-std::vector<ProbeKey> allKeys() {
-  std::vector<ProbeKey> keys;
-  for (Dialect d : {Dialect::Ext, Dialect::Nv})
-    for (Construct c : {Construct::Trace, Construct::RecordMiss, Construct::RecordEmpty, Construct::RecordHit,
-                        Construct::RecordHitWithIndex, Construct::TraceSetSbtIndex, Construct::FromQuery,
-                        Construct::FromQueryHitKind})
-      for (Stage s : {Stage::Raygen, Stage::ClosestHit, Stage::Miss})
-        if (constructExists(d, c)) keys.push_back({d, c, s});
-  // Reorders and the fused forms: ray generation only, on traced objects.
-  for (Dialect d : {Dialect::Ext, Dialect::Nv})
-    for (ProbeReorder r : kProbeReorders)
-      if (probeReorderExists(d, r)) keys.push_back({d, Construct::Trace, Stage::Raygen, r});
-  // Execute with a payload of another type and location.
-  for (Dialect d : {Dialect::Ext, Dialect::Nv})
-    keys.push_back({d, Construct::Trace, Stage::Raygen, ProbeReorder::None, true});
-  return keys;
-}
-
-INSTANTIATE_TEST_SUITE_P(AllProbes, ProbeCompile, testing::ValuesIn(allKeys()),
+INSTANTIATE_TEST_SUITE_P(AllProbes, ProbeCompile, testing::ValuesIn(allProbeKeys()),
                          [](const testing::TestParamInfo<ProbeKey>& info) {
                            std::string n = info.param.name();
                            for (char& ch : n) if (ch == '.') ch = '_';

@@ -66,7 +66,7 @@ TEST_P(LowerProbe, EveryStageValidatesWithoutSer) {
   expectLowersCleanly(testutil::compileProbe(GetParam()), GetParam().name());
 }
 
-INSTANTIATE_TEST_SUITE_P(Probes, LowerProbe, testing::ValuesIn(testutil::probeKeys()), testutil::keyName);
+INSTANTIATE_TEST_SUITE_P(Probes, LowerProbe, testing::ValuesIn(ser::allProbeKeys()), testutil::keyName);
 
 TEST(LowerReorder, EveryShapeInBothDialectsValidatesWithoutSer) {
   using namespace ser;

@@ -83,7 +83,7 @@ TEST(SpirvIr, ReplacingOneIdUseIsSeenBySpirvVal) {
   EXPECT_NE(testutil::validate(m.emit()), "");
 }
 
-INSTANTIATE_TEST_SUITE_P(Probes, RoundTrip, testing::ValuesIn(testutil::probeKeys()), testutil::keyName);
+INSTANTIATE_TEST_SUITE_P(Probes, RoundTrip, testing::ValuesIn(ser::allProbeKeys()), testutil::keyName);
 
 }  // namespace
 }  // namespace serlayer::spirv

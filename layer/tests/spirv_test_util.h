@@ -14,24 +14,6 @@
 
 namespace serlayer::testutil {
 
-// The keys of framework/tests/ser_compile_test.cpp allKeys().
-inline std::vector<ser::ProbeKey> probeKeys() {
-  using namespace ser;
-  std::vector<ProbeKey> keys;
-  for (Dialect d : {Dialect::Ext, Dialect::Nv})
-    for (Construct c : {Construct::Trace, Construct::RecordMiss, Construct::RecordEmpty, Construct::RecordHit,
-                        Construct::RecordHitWithIndex, Construct::TraceSetSbtIndex, Construct::FromQuery,
-                        Construct::FromQueryHitKind})
-      for (Stage s : {Stage::Raygen, Stage::ClosestHit, Stage::Miss})
-        if (constructExists(d, c)) keys.push_back({d, c, s});
-  for (Dialect d : {Dialect::Ext, Dialect::Nv})
-    for (ProbeReorder r : kProbeReorders)
-      if (probeReorderExists(d, r)) keys.push_back({d, Construct::Trace, Stage::Raygen, r});
-  for (Dialect d : {Dialect::Ext, Dialect::Nv})
-    keys.push_back({d, Construct::Trace, Stage::Raygen, ProbeReorder::None, true});
-  return keys;
-}
-
 inline std::string keyName(const testing::TestParamInfo<ser::ProbeKey>& info) {
   std::string n = info.param.name();
   for (char& ch : n)
