@@ -112,12 +112,14 @@ int run(const Options& o) {
   for (ser::ActivityMode mode : kModes) {
     if (ser::activityModeUsesSer(mode) && !dialect) continue;
     // Results in device-local memory: the per-ray writes stay off the host bus in every mode alike.
-    ser::ActivityPipeline pipeline(device, accel.tlas(), dialect.value_or(ser::Dialect::Ext), mode, false, maxRays,
-                                   ser::MemoryKind::DeviceLocal);
+    const ser::RayDispatch d =
+        ser::activityDispatch(dialect.value_or(ser::Dialect::Ext), mode, false, maxRays, ser::MemoryKind::DeviceLocal);
+    const ser::BuiltProgram built = ser::buildProgram(device, d);
+    const ser::PreparedDispatch pipeline(device, d, accel.tlas(), built.layout, *built.pipeline);
     for (uint32_t rays : o.sizes) {
       Row row{mode, rays, {}};
       for (unsigned r = 0; r < o.warmup + o.repeats; ++r) {
-        const double ns = timer.time([&](VkCommandBuffer cmd) { pipeline.record(cmd, rays); });
+        const double ns = timer.time([&](VkCommandBuffer cmd) { pipeline.record(cmd, {rays}); });
         if (r >= o.warmup) row.ns.push_back(ns);
       }
       row.median = ser::median(row.ns);

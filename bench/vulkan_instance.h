@@ -1,6 +1,5 @@
-// The Vulkan instance and the chosen device, behind a wrapper: ser::Instance (framework/vk/instance.h) and
-// ser::Instance (framework/scene/scene.h, a TLAS instance) share a name, so no translation unit can see both;
-// main.cpp sees scenes, vulkan_instance.cpp the Vulkan one.
+// The benchmark's Vulkan instance (framework/vk/instance.h) and chosen device, with the suite's device errors
+// turned into the benchmark's.
 #pragma once
 
 #include <memory>

@@ -18,8 +18,6 @@
 #include "framework/core/case.h"
 #include "framework/core/session.h"
 #include "framework/ser/activity.h"
-#include "framework/vk/accel.h"
-#include "framework/vk/device.h"
 
 namespace ser {
 namespace {
@@ -42,11 +40,8 @@ const std::optional<SerInfo>& serInfo(const DeviceInfo& info, Dialect d) {
 }
 
 Result judge(Session& session, Dialect d, ActivityMode mode) {
-  Device& device = session.device({Feature::RayTracingPipeline, dialectFeature(d)});
-  SceneAccel accel(device, activityScene());
-  ActivityPipeline pipeline(device, accel.tlas(), d, mode, true, kActivityLaunch);
-  device.submit([&](VkCommandBuffer cmd) { pipeline.record(cmd, kActivityLaunch); });
-  const CoherenceFigures c = coherence(pipeline.activity().read<uint32_t>(), kActivityLaunch);
+  const DispatchOutputs& out = dispatch(session, activityDispatch(d, mode, true, kActivityLaunch));
+  const CoherenceFigures c = coherence(out.read<uint32_t>(2, size_t(kActivityWords) * kActivityLaunch), kActivityLaunch);
 
   const auto& ser = serInfo(session.info(), d);
   const VkRayTracingInvocationReorderModeEXT hint = ser ? ser->hint : VK_RAY_TRACING_INVOCATION_REORDER_MODE_NONE_EXT;

@@ -4,12 +4,7 @@
 
 #include "framework/compare/expectations.h"
 #include "framework/core/case.h"
-#include "framework/core/session.h"
-#include "framework/vk/accel.h"
-#include "framework/vk/descriptors.h"
-#include "framework/vk/shader_layout.h"
-#include "framework/vk/shader_program.h"
-#include "framework/vk/sbt.h"
+#include "framework/engine/ray_dispatch.h"
 
 namespace ser {
 namespace {
@@ -55,29 +50,20 @@ Scene smokeScene() {
 }
 
 Result runSmoke(Session& session) {
-  Device& device = session.device({Feature::RayTracingPipeline});
+  // Bindings: 0 TLAS, 1 rays, 2 outputs. Groups: raygen 0, misses 1 and 2, hit 3.
   const Scene scene = smokeScene();
-  SceneAccel accel(device, scene);
-  Buffer rays = makeBuffer(device, std::span<const Ray>(scene.rays), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-  Buffer out(device, sizeof(SmokeOutput) * scene.rays.size(), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-  out.fill(0xFF);
-  DescriptorSet set(device, Bindings().accelerationStructure(0, accel.tlas()).storageBuffer(1, rays).storageBuffer(2, out));
+  RayDispatch d;
+  d.features = {Feature::RayTracingPipeline};
+  d.program.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "smoke.rgen", {}};
+  d.program.miss = {{VK_SHADER_STAGE_MISS_BIT_KHR, "smoke.rmiss", {{"MISS_ID", "0"}}},
+                    {VK_SHADER_STAGE_MISS_BIT_KHR, "smoke.rmiss", {{"MISS_ID", "1"}}}};
+  d.program.hitGroups = {HitGroupShaders{Shader{VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "smoke.rchit", {}}}};
+  d.scene = &scene;
+  d.buffers = {BufferSpec::input(1, scene.rays), BufferSpec::output(2, sizeof(SmokeOutput) * scene.rays.size(), 0xFF)};
+  d.sbt = {{0}, {{1}, {2}}, {{3}}, {}};
+  d.launch.width = static_cast<uint32_t>(scene.rays.size());
+  const auto got = dispatch(session, d).read<SmokeOutput>(2, scene.rays.size());
 
-  RtPipelineDesc desc;
-  desc.raygen.push_back(addShader(desc, VK_SHADER_STAGE_RAYGEN_BIT_KHR, "smoke.rgen"));
-  desc.miss.push_back(addShader(desc, VK_SHADER_STAGE_MISS_BIT_KHR, "smoke.rmiss", {{"MISS_ID", "0"}}));
-  desc.miss.push_back(addShader(desc, VK_SHADER_STAGE_MISS_BIT_KHR, "smoke.rmiss", {{"MISS_ID", "1"}}));
-  desc.hit.push_back({addShader(desc, VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "smoke.rchit")});
-  RtPipeline pipeline(device, desc, set.pipelineLayout());
-  Sbt sbt(device, pipeline, {{0}, {{1}, {2}}, {{3}}, {}});
-
-  device.submit([&](VkCommandBuffer cmd) {
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, pipeline.handle());
-    set.bind(cmd);
-    traceRays(cmd, sbt, static_cast<uint32_t>(scene.rays.size()));
-  });
-
-  const auto got = out.read<SmokeOutput>();
   Expectations expect;
   for (size_t i = 0; i < std::size(kRays); ++i) {
     const SmokeRay& r = kRays[i];

@@ -31,8 +31,8 @@ int runChild(const ChildOptions& options, const std::vector<const Case*>& cases)
   std::setvbuf(stdout, nullptr, _IONBF, 0);
   std::cout << std::unitbuf;
   try {
-    const std::unique_ptr<Instance> instancePtr = Instance::open(options.validation, options.emulation, options.device);
-    Instance& instance = *instancePtr;
+    const std::unique_ptr<VulkanInstance> instancePtr = VulkanInstance::open(options.validation, options.emulation, options.device);
+    VulkanInstance& instance = *instancePtr;
     const DeviceInfo& info = instance.select(options.device);
     const std::string text = formatDeviceReport(info) +
                              "  validation layer:     " + (instance.validationEnabled() ? "on" : "off") + "\n";

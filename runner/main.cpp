@@ -360,8 +360,8 @@ int main(int argc, char** argv) {
       return outcome.exitCode != ser::kExitOk && status != ser::kExitBadInput ? outcome.exitCode : status;
     }
 
-    const std::unique_ptr<ser::Instance> instancePtr = ser::Instance::open(mode, emulation, device);
-    ser::Instance& instance = *instancePtr;
+    const std::unique_ptr<ser::VulkanInstance> instancePtr = ser::VulkanInstance::open(mode, emulation, device);
+    ser::VulkanInstance& instance = *instancePtr;
     const ser::DeviceInfo& info = instance.select(device);
     std::cout << ser::formatDeviceReport(info);
     std::cout << "  validation layer:     " << (instance.validationEnabled() ? "on" : "off") << "\n";

@@ -1,80 +1,36 @@
 #include "framework/capture/capture.h"
 
-#include <memory>
-
 #include "framework/capture/scene_program.h"
-#include "framework/core/session.h"
-#include "framework/vk/accel.h"
-#include "framework/vk/descriptors.h"
-#include "framework/vk/sbt.h"
-#include "framework/vk/shader_layout.h"
-#include "framework/vk/shader_program.h"
+#include "framework/engine/ray_dispatch.h"
 
 namespace ser {
 
 namespace {
 
-// One pipeline serves every scene (lavapipe JIT-compiles each pipeline as one big shader, so they are
+// One program serves every scene (lavapipe JIT-compiles each pipeline as one big shader, so they are
 // expensive): raygen, one miss shader, and the scene hit groups of scene_program.h.
-struct CapturePipeline {
-  std::shared_ptr<const DescriptorLayout> layout;
-  std::unique_ptr<RtPipeline> pipeline;
-};
-
-// Layout of the capture shaders: 0 TLAS, 1 rays, 2 records, 3 box table, 4 boxes.
-Bindings captureBindings(VkAccelerationStructureKHR tlas, const Buffer& rays, const Buffer& records,
-                         const Buffer& table, const Buffer& boxes) {
-  return Bindings()
-      .accelerationStructure(0, tlas)
-      .storageBuffer(1, rays)
-      .storageBuffer(2, records)
-      .storageBuffer(3, table)
-      .storageBuffer(4, boxes);
-}
-
-RtPipelineDesc captureDesc() {
-  RtPipelineDesc d;
-  d.raygen.push_back(addShader(d, VK_SHADER_STAGE_RAYGEN_BIT_KHR, "capture.rgen"));
-  d.miss.push_back(addShader(d, VK_SHADER_STAGE_MISS_BIT_KHR, "capture.rmiss"));
-  addSceneHitGroups(d, addShader(d, VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "capture_triangle.rchit"),
-                    addShader(d, VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "capture_sphere.rchit"));
-  return d;
+RayProgram captureProgram() {
+  RayProgram p;
+  p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "capture.rgen", {}};
+  p.miss = {{VK_SHADER_STAGE_MISS_BIT_KHR, "capture.rmiss", {}}};
+  p.sceneHitGroups = SceneHitGroups{{VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "capture_triangle.rchit", {}},
+                                    {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "capture_sphere.rchit", {}}};
+  return p;
 }
 
 }  // namespace
 
 std::vector<CaptureRecord> captureScene(Session& session, const Scene& scene) {
-  Device& device = session.device({Feature::RayTracingPipeline});
-  SceneAccel accel(device, scene);
-  constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-  Buffer rays = makeBuffer(device, std::span<const Ray>(scene.rays), kStorage);
-  Buffer records(device, sizeof(CaptureRecord) * std::max<size_t>(scene.rays.size(), 1), kStorage);
-  records.fill(0);
-  std::vector<Aabb> boxes;
-  const std::vector<uint32_t> table = boxTable(scene, boxes);
-  Buffer tableBuffer = makeBuffer(device, std::span<const uint32_t>(table), kStorage);
-  Buffer boxBuffer = makeBuffer(device, std::span<const Aabb>(boxes), kStorage);
-  const Bindings bindings = captureBindings(accel.tlas(), rays, records, tableBuffer, boxBuffer);
-  // One layout and pipeline for every scene of the session.
-  auto& shared = session.shared<CapturePipeline>("capture.pipeline", [&] {
-    auto p = std::make_unique<CapturePipeline>();
-    p->layout = std::make_shared<DescriptorLayout>(device, bindings);
-    p->pipeline = std::make_unique<RtPipeline>(device, captureDesc(), p->layout->pipelineLayout());
-    return p;
-  });
-  DescriptorSet set(device, shared.layout, bindings);
-  const RtPipeline& pipeline = *shared.pipeline;
-
-  Sbt table_(device, pipeline, sceneSbt(scene));
-
-  device.submit([&](VkCommandBuffer cmd) {
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, pipeline.handle());
-    set.bind(cmd);
-    traceRays(cmd, table_, static_cast<uint32_t>(scene.rays.size()));
-  });
-  auto out = records.read<CaptureRecord>();
-  out.resize(scene.rays.size());
-  return out;
+  // Bindings: 0 TLAS, 1 rays, 2 records, 3 box table, 4 boxes.
+  RayDispatch d;
+  d.features = {Feature::RayTracingPipeline};
+  d.program = captureProgram();
+  d.scene = &scene;
+  d.buffers = sceneInputs(scene);
+  d.buffers.push_back(BufferSpec::output(2, sizeof(CaptureRecord) * scene.rays.size()));
+  d.sbt = sceneSbtFor(d.program, scene);
+  d.launch.width = static_cast<uint32_t>(scene.rays.size());
+  return dispatch(session, d).read<CaptureRecord>(2, scene.rays.size());
 }
 
 HitRecord toHitRecord(const CaptureRecord& r, bool proceduralAttributes) {

@@ -1,7 +1,6 @@
 #include "framework/capture/scene_program.h"
 
 #include <cstring>
-#include <map>
 
 #include "framework/vk/shader_program.h"
 
@@ -34,17 +33,23 @@ std::vector<uint8_t> recordId(uint32_t id) {
 
 }  // namespace
 
-void addSceneHitGroups(RtPipelineDesc& d, uint32_t triangleHit, uint32_t sphereHit) {
-  const uint32_t sphere = addShader(d, VK_SHADER_STAGE_INTERSECTION_BIT_KHR, "intersection_sphere.rint");
-  std::map<AnyHit, uint32_t> anyHits;
+std::vector<Shader> sceneHitShaders() {
+  std::vector<Shader> all = {{VK_SHADER_STAGE_INTERSECTION_BIT_KHR, "intersection_sphere.rint", {}}};
   for (AnyHit a : kAnyHits)
-    if (anyHitFile(a)) anyHits[a] = addShader(d, VK_SHADER_STAGE_ANY_HIT_BIT_KHR, anyHitFile(a));
+    if (anyHitFile(a)) all.push_back({VK_SHADER_STAGE_ANY_HIT_BIT_KHR, anyHitFile(a), {}});
+  return all;
+}
+
+void addSceneHitGroups(RtPipelineDesc& d, uint32_t triangleHit, uint32_t sphereHit) {
+  // sceneHitShaders(): the intersection program, then the any-hit programs in kAnyHits order.
+  std::vector<uint32_t> modules;
+  for (const Shader& s : sceneHitShaders()) modules.push_back(addShader(d, s.stage, s.file, s.subs));
   for (IntersectionProgram p : kPrograms)
     for (AnyHit a : kAnyHits) {
       HitGroupDesc g;
       g.closestHit = p == IntersectionProgram::Sphere ? sphereHit : triangleHit;
-      g.intersection = p == IntersectionProgram::Sphere ? sphere : kNoShader;
-      g.anyHit = anyHits.count(a) ? anyHits[a] : kNoShader;
+      g.intersection = p == IntersectionProgram::Sphere ? modules[0] : kNoShader;
+      g.anyHit = a == AnyHit::None ? kNoShader : modules[static_cast<uint32_t>(a)];
       d.hit.push_back(g);
     }
 }
@@ -71,6 +76,12 @@ std::vector<uint32_t> boxTable(const Scene& scene, std::vector<Aabb>& boxes) {
   for (const Instance& in : scene.instances) table.push_back(blasFirstGeometry.at(in.blas));
   table.insert(table.end(), geometryFirstBox.begin(), geometryFirstBox.end());
   return table;
+}
+
+std::vector<BufferSpec> sceneInputs(const Scene& scene) {
+  std::vector<Aabb> boxes;
+  const std::vector<uint32_t> table = boxTable(scene, boxes);
+  return {BufferSpec::input(1, scene.rays), BufferSpec::input(3, table), BufferSpec::input(4, boxes)};
 }
 
 }  // namespace ser

@@ -8,12 +8,16 @@
 #include <cstdint>
 #include <vector>
 
+#include "framework/engine/ray_dispatch.h"
+#include "framework/engine/ray_program.h"
 #include "framework/scene/scene.h"
 #include "framework/vk/rt_pipeline.h"
 #include "framework/vk/sbt.h"
 
 namespace ser {
 
+// The intersection and any-hit modules the hit groups add (what a program of them also depends on).
+std::vector<Shader> sceneHitShaders();
 // Adds the intersection and any-hit modules and the eight hit groups (after the caller's raygen and miss).
 void addSceneHitGroups(RtPipelineDesc& desc, uint32_t triangleClosestHit, uint32_t sphereClosestHit);
 // Raygen record, one miss record per Scene::missCount, one hit record per Scene::hitGroups entry.
@@ -21,5 +25,8 @@ SbtDesc sceneSbt(const Scene& scene);
 // shaders/intersection_sphere.rint: table[0] = instance count n, table[1 + instance] = first geometry of
 // its BLAS, table[1 + n + geometry] = first box of that geometry in `boxes` (filled here).
 std::vector<uint32_t> boxTable(const Scene& scene, std::vector<Aabb>& boxes);
+// The scene's inputs at the bindings every scene program shares (shaders/capture.glsl): 1 rays, 3 the box
+// table, 4 the boxes.
+std::vector<BufferSpec> sceneInputs(const Scene& scene);
 
 }  // namespace ser

@@ -18,26 +18,14 @@ Device& Session::device(const FeatureSet& asked) {
   if (features.has(Feature::RayTracingPipeline) && info_.supported.has(Feature::PrimitiveCulling))
     features.add(Feature::PrimitiveCulling);
   if (!device_ || !(device_->features() == features)) {
-    shared_.clear();
-    keyModules_.clear();
+    cache_.clear();
     device_.reset();
     device_ = std::make_unique<Device>(info_, features);
   }
   return *device_;
 }
 
-void Session::noteModule(const std::string& name) {
-  used_.insert(name);
-  for (const std::string& key : making_) keyModules_[key].insert(name);
-}
-
-void Session::noteUse(const std::string& key) {
-  auto it = keyModules_.find(key);
-  if (it == keyModules_.end()) return;
-  used_.insert(it->second.begin(), it->second.end());
-  // A shared object made from another one depends on its modules too.
-  for (const std::string& outer : making_) keyModules_[outer].insert(it->second.begin(), it->second.end());
-}
+void Session::noteModule(const std::string& name) { used_.insert(name); }
 
 std::set<std::string> Session::takeUsedModules() { return std::exchange(used_, {}); }
 

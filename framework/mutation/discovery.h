@@ -17,7 +17,7 @@ ValidationMode validationMode(const std::string& v);
 
 // Each worker's Vulkan instance and the device it selected.
 struct WorkerVulkan {
-  Instance instance;
+  VulkanInstance instance;
   const DeviceInfo& info;
   WorkerVulkan(const std::string& validation, const std::string& device)
       : instance(validationMode(validation)), info(instance.select(device)) {}

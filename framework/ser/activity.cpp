@@ -5,8 +5,6 @@
 #include <map>
 #include <set>
 
-#include "framework/vk/device.h"
-#include "framework/vk/shader_program.h"
 
 namespace ser {
 
@@ -66,51 +64,38 @@ std::string reorderCode(ActivityMode m) {
 
 }  // namespace
 
-std::vector<ActivityShader> activityShaders(Dialect dialect, ActivityMode mode, bool record) {
+RayProgram activityProgram(Dialect dialect, ActivityMode mode, bool record) {
   const bool ser = activityModeUsesSer(mode);
-  std::vector<ActivityShader> shaders = {
-      {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_activity.rgen",
-       {{"DIALECT", dialect == Dialect::Ext ? "EXT" : "NV"},
-        {"SER", ser ? "1" : "0"},
-        {"RECORD", record && ser ? "1" : "0"},
-        {"REORDER", reorderCode(mode)}}},
-      {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_activity.rmiss", {}},
-  };
+  RayProgram p;
+  p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_activity.rgen",
+              {{"DIALECT", dialect == Dialect::Ext ? "EXT" : "NV"},
+               {"SER", ser ? "1" : "0"},
+               {"RECORD", record && ser ? "1" : "0"},
+               {"REORDER", reorderCode(mode)}}};
+  p.miss = {{VK_SHADER_STAGE_MISS_BIT_KHR, "ser_activity.rmiss", {}}};
   for (uint32_t m = 0; m < kActivityMaterials; ++m)
-    shaders.push_back({VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_activity.rchit", {{"MATERIAL", std::to_string(m)}}});
-  return shaders;
+    p.hitGroups.push_back({Shader{VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_activity.rchit", {{"MATERIAL", std::to_string(m)}}}});
+  return p;
 }
 
-ActivityPipeline::ActivityPipeline(Device& device, VkAccelerationStructureKHR tlas, Dialect dialect,
-                                   ActivityMode mode, bool record, uint32_t maxRays, MemoryKind results)
-    : results_(device, sizeof(uint32_t) * maxRays, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, results),
-      activity_(device, record ? sizeof(uint32_t) * kActivityWords * maxRays : 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT) {
-  if (results_.mapped()) results_.fill(0);
-  activity_.fill(0);
-  const Bindings bindings =
-      Bindings().accelerationStructure(0, tlas).storageBuffer(1, results_).storageBuffer(2, activity_);
-  layout_ = std::make_shared<DescriptorLayout>(device, bindings);
-  RtPipelineDesc desc;
-  const auto shaders = activityShaders(dialect, mode, record);
-  desc.raygen.push_back(addShader(desc, shaders[0].stage, shaders[0].file, shaders[0].subs));
-  desc.miss.push_back(addShader(desc, shaders[1].stage, shaders[1].file, shaders[1].subs));
-  for (size_t k = 2; k < shaders.size(); ++k) {
-    HitGroupDesc g;
-    g.closestHit = addShader(desc, shaders[k].stage, shaders[k].file, shaders[k].subs);
-    desc.hit.push_back(g);
-  }
-  pipeline_ = std::make_unique<RtPipeline>(device, desc, layout_->pipelineLayout());
-  set_ = std::make_unique<DescriptorSet>(device, layout_, bindings);
+std::vector<ActivityShader> activityShaders(Dialect dialect, ActivityMode mode, bool record) {
+  return activityProgram(dialect, mode, record).shaders();
+}
+
+RayDispatch activityDispatch(Dialect dialect, ActivityMode mode, bool record, uint32_t rays, MemoryKind results) {
+  RayDispatch d;
+  d.features = {Feature::RayTracingPipeline};
+  if (activityModeUsesSer(mode)) d.features.add(dialectFeature(dialect));
+  d.program = activityProgram(dialect, mode, record);
+  d.scene = &activityScene();
+  BufferSpec perRay{1, sizeof(uint32_t) * rays};
+  perRay.memory = results;
+  d.buffers = {perRay, record ? BufferSpec::output(2, sizeof(uint32_t) * kActivityWords * rays) : BufferSpec{2}};
   // Groups: 0 raygen, 1 miss, 2 + m the closest-hit of material m; hit record m is group 2 + m.
-  SbtDesc sbt{{0, {}}, {{1, {}}}, {}, {}};
-  for (uint32_t m = 0; m < kActivityMaterials; ++m) sbt.hit.push_back({2 + m, {}});
-  sbt_ = std::make_unique<Sbt>(device, *pipeline_, sbt);
-}
-
-void ActivityPipeline::record(VkCommandBuffer cmd, uint32_t rays) const {
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, pipeline_->handle());
-  set_->bind(cmd);
-  traceRays(cmd, *sbt_, rays);
+  d.sbt = SbtDesc{{0, {}}, {{1, {}}}, {}, {}};
+  for (uint32_t m = 0; m < kActivityMaterials; ++m) d.sbt.hit.push_back({2 + m, {}});
+  d.launch.width = rays;
+  return d;
 }
 
 namespace {

@@ -6,22 +6,15 @@
 #pragma once
 
 #include <cstdint>
-#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "framework/scene/scene.h"
+#include "framework/engine/ray_dispatch.h"
 #include "framework/ser/probe.h"
-#include "framework/vk/buffer.h"
-#include "framework/vk/descriptors.h"
-#include "framework/vk/rt_pipeline.h"
-#include "framework/vk/sbt.h"
 
 namespace ser {
-
-class Device;
-class SceneAccel;
 
 // What ray generation does between tracing and shading.
 enum class ActivityMode {
@@ -57,35 +50,18 @@ uint32_t activityExpectedKey(uint32_t ray);
 // The scene (geometry and instances; rays are made in the shader from the launch index).
 const Scene& activityScene();
 
-struct ActivityShader {
-  VkShaderStageFlagBits stage;
-  std::string file;
-  Substitutions subs;
-};
-// Every module of the pipeline: raygen, miss, then one closest-hit per material. Compiles without a device.
+using ActivityShader = Shader;
+// The program: raygen, miss, then one hit group per material (hit record m runs material m's closest-hit).
+RayProgram activityProgram(Dialect dialect, ActivityMode mode, bool record);
+// Every module of it, in that order. Compiles without a device.
 std::vector<ActivityShader> activityShaders(Dialect dialect, ActivityMode mode, bool record);
 
-// The pipeline with its SBT and descriptor set over a scene's TLAS and output buffers for `maxRays` rays.
-// `results` DeviceLocal keeps the per-ray result writes off the host bus (the benchmark); then results()
-// cannot be read.
-class ActivityPipeline {
- public:
-  ActivityPipeline(Device& device, VkAccelerationStructureKHR tlas, Dialect dialect, ActivityMode mode,
-                   bool record, uint32_t maxRays, MemoryKind results = MemoryKind::HostVisible);
-  // Binds and records vkCmdTraceRaysKHR over `rays` invocations (rays <= maxRays).
-  void record(VkCommandBuffer cmd, uint32_t rays) const;
-  const Buffer& results() const { return results_; }
-  const Buffer& activity() const { return activity_; }
+// The dispatch of `rays` invocations over activityScene(): bindings 0 TLAS, 1 the per-ray results, 2 when
+// recording kActivityWords words per invocation (the output). `results` DeviceLocal keeps the per-ray
+// result writes off the host bus (the benchmark).
+RayDispatch activityDispatch(Dialect dialect, ActivityMode mode, bool record, uint32_t rays,
+                             MemoryKind results = MemoryKind::HostVisible);
 
- private:
-  Buffer results_, activity_;
-  std::shared_ptr<const DescriptorLayout> layout_;
-  std::unique_ptr<RtPipeline> pipeline_;
-  std::unique_ptr<DescriptorSet> set_;
-  std::unique_ptr<Sbt> sbt_;
-};
-
-// Coherence figures of one side of the reorder.
 struct SideFigures {
   uint32_t subgroups = 0;       // distinct subgroups seen
   double meanDistinct = 0;      // mean number of distinct keys per subgroup: lower is more coherent

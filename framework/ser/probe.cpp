@@ -1,14 +1,8 @@
 #include "framework/ser/probe.h"
 
-#include <memory>
-
 #include "framework/capture/scene_program.h"
-#include "framework/core/session.h"
+#include "framework/engine/ray_dispatch.h"
 #include "framework/ser/expectation.h"
-#include "framework/vk/accel.h"
-#include "framework/vk/descriptors.h"
-#include "framework/vk/shader_layout.h"
-#include "framework/vk/shader_program.h"
 
 namespace ser {
 
@@ -277,84 +271,35 @@ std::vector<ProbeShader> probeShaders(const ProbeKey& key) {
 
 namespace {
 
-// The layout every probe shares: 0 TLAS, 1 rays, 2 executions, 3 box table, 4 boxes, 5 probes, 6 hit inputs,
-// 7 reorder control (bits, hint kind).
-Bindings probeBindings(VkAccelerationStructureKHR tlas, const Buffer& rays, const Buffer& executions,
-                       const Buffer& table, const Buffer& boxes, const Buffer& probes, const Buffer& inputs,
-                       const Buffer& control) {
-  return Bindings()
-      .accelerationStructure(0, tlas)
-      .storageBuffer(1, rays)
-      .storageBuffer(2, executions)
-      .storageBuffer(3, table)
-      .storageBuffer(4, boxes)
-      .storageBuffer(5, probes)
-      .storageBuffer(6, inputs)
-      .storageBuffer(7, control);
-}
-
-struct ProbePipeline {
-  std::shared_ptr<const DescriptorLayout> layout;
-  std::unique_ptr<RtPipeline> pipeline;
-};
-
-RtPipelineDesc probeDesc(const ProbeKey& key) {
+RayProgram probeProgram(const ProbeKey& key) {
   const auto shaders = probeShaders(key);
-  RtPipelineDesc d;
-  d.maxRecursionDepth = probeRecursionDepth(key);
-  d.raygen.push_back(addShader(d, shaders[0].stage, shaders[0].file, shaders[0].subs));
-  d.miss.push_back(addShader(d, shaders[1].stage, shaders[1].file, shaders[1].subs));
-  addSceneHitGroups(d, addShader(d, shaders[2].stage, shaders[2].file, shaders[2].subs),
-                    addShader(d, shaders[3].stage, shaders[3].file, shaders[3].subs));
-  return d;
+  RayProgram p;
+  p.recursionDepth = probeRecursionDepth(key);
+  p.raygen = shaders[0];
+  p.miss = {shaders[1]};
+  p.sceneHitGroups = SceneHitGroups{shaders[2], shaders[3]};
+  return p;
 }
 
 }  // namespace
 
-const ProbeResult& runProbe(Session& session, const ProbeKey& key, const Scene& scene,
-                            const std::vector<HitInput>& inputs, ProbeHint hint, uint32_t bits) {
-  const std::string id = "probe.result." + key.name() + "." + scene.name + "." + probeHintName(hint) + "." +
-                         std::to_string(bits);
-  return session.shared<ProbeResult>(id, [&] {
-    Device& device = session.device(probeFeatures(key.dialect, key.construct));
-    SceneAccel accel(device, scene);
-    constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-    const size_t n = std::max<size_t>(scene.rays.size(), 1);
-    Buffer rays = makeBuffer(device, std::span<const Ray>(scene.rays), kStorage);
-    Buffer executions(device, sizeof(CaptureRecord) * n, kStorage);
-    Buffer probes(device, sizeof(HitObjectRecord) * n, kStorage);
-    executions.fill(0);
-    probes.fill(0);
-    std::vector<Aabb> boxes;
-    const std::vector<uint32_t> table = boxTable(scene, boxes);
-    Buffer tableBuffer = makeBuffer(device, std::span<const uint32_t>(table), kStorage);
-    Buffer boxBuffer = makeBuffer(device, std::span<const Aabb>(boxes), kStorage);
-    Buffer inputBuffer = makeBuffer(device, std::span<const HitInput>(inputs), kStorage);
-    const uint32_t control[2] = {bits, static_cast<uint32_t>(hint)};
-    Buffer controlBuffer = makeBuffer(device, std::span<const uint32_t>(control), kStorage);
-    const Bindings bindings =
-        probeBindings(accel.tlas(), rays, executions, tableBuffer, boxBuffer, probes, inputBuffer, controlBuffer);
-
-    auto& shared = session.shared<ProbePipeline>("probe.pipeline." + key.name(), [&] {
-      auto p = std::make_unique<ProbePipeline>();
-      p->layout = std::make_shared<DescriptorLayout>(device, bindings);
-      p->pipeline = std::make_unique<RtPipeline>(device, probeDesc(key), p->layout->pipelineLayout());
-      return p;
-    });
-    DescriptorSet set(device, shared.layout, bindings);
-    Sbt sbt(device, *shared.pipeline, sceneSbt(scene));
-    device.submit([&](VkCommandBuffer cmd) {
-      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, shared.pipeline->handle());
-      set.bind(cmd);
-      traceRays(cmd, sbt, static_cast<uint32_t>(scene.rays.size()));
-    });
-    auto result = std::make_unique<ProbeResult>();
-    result->probes = probes.read<HitObjectRecord>();
-    result->executions = executions.read<CaptureRecord>();
-    result->probes.resize(scene.rays.size());
-    result->executions.resize(scene.rays.size());
-    return result;
-  });
+ProbeResult runProbe(Session& session, const ProbeKey& key, const Scene& scene, const std::vector<HitInput>& inputs,
+                     ProbeHint hint, uint32_t bits) {
+  // Bindings: those of every scene program (0 TLAS, 1 rays, 3 box table, 4 boxes), 2 executions, 5 probes,
+  // 6 hit inputs, 7 reorder control (bits, hint kind).
+  RayDispatch d;
+  d.features = probeFeatures(key.dialect, key.construct);
+  d.program = probeProgram(key);
+  d.scene = &scene;
+  const size_t n = scene.rays.size();
+  const uint32_t control[2] = {bits, static_cast<uint32_t>(hint)};
+  d.buffers = sceneInputs(scene);
+  d.buffers.insert(d.buffers.end(), {BufferSpec::output(2, sizeof(CaptureRecord) * n), BufferSpec::output(5, sizeof(HitObjectRecord) * n),
+                                     BufferSpec::input(6, inputs), BufferSpec::input(7, std::span<const uint32_t>(control))});
+  d.sbt = sceneSbtFor(d.program, scene);
+  d.launch.width = static_cast<uint32_t>(n);
+  const DispatchOutputs& out = dispatch(session, d);
+  return {out.read<HitObjectRecord>(5, n), out.read<CaptureRecord>(2, n)};
 }
 
 }  // namespace ser

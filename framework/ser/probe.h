@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "framework/capture/capture.h"
+#include "framework/engine/ray_program.h"
 #include "framework/scene/scene.h"
 #include "framework/shader/templates.h"
 #include "framework/vk/features.h"
@@ -145,20 +146,16 @@ struct ProbeResult {
 };
 
 // The shader files and substitutions of the probe pipeline: what is compiled (also without a device).
-struct ProbeShader {
-  VkShaderStageFlagBits stage;
-  std::string file;
-  Substitutions subs;
-};
+using ProbeShader = Shader;
 std::vector<ProbeShader> probeShaders(const ProbeKey& key);
 // Every probe pipeline of both dialects (each construct and stage, reorder form, other-payload execute): what
 // the compile tests and the layer's lowering tests go through.
 std::vector<ProbeKey> allProbeKeys();
 uint32_t probeRecursionDepth(const ProbeKey& key);
 
-// Runs the probe over every ray of `scene` (record-hit inputs from `inputs`, one per ray). The result is
-// cached in the session, so every case of one (key, scene) batch shares one dispatch.
-const ProbeResult& runProbe(Session& session, const ProbeKey& key, const Scene& scene,
+// Runs the probe over every ray of `scene` (record-hit inputs from `inputs`, one per ray). The dispatch is
+// cached in the session, so every case of one (key, scene) batch shares one run.
+ProbeResult runProbe(Session& session, const ProbeKey& key, const Scene& scene,
                             const std::vector<HitInput>& inputs, ProbeHint hint = ProbeHint::Zero,
                             uint32_t bits = 0);
 

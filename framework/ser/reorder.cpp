@@ -4,12 +4,7 @@
 #include <cstring>
 #include <memory>
 
-#include "framework/core/session.h"
-#include "framework/vk/buffer.h"
-#include "framework/vk/descriptors.h"
-#include "framework/vk/rt_pipeline.h"
-#include "framework/vk/sbt.h"
-#include "framework/vk/shader_program.h"
+#include "framework/engine/ray_dispatch.h"
 
 namespace ser {
 
@@ -77,11 +72,6 @@ ProbeShader reorderShader(const ReorderKey& key) {
 
 namespace {
 
-struct ReorderPipeline {
-  std::shared_ptr<const DescriptorLayout> layout;
-  std::unique_ptr<RtPipeline> pipeline;
-};
-
 FeatureSet reorderFeatures(const ReorderKey& key) {
   FeatureSet f{Feature::RayTracingPipeline, dialectFeature(key.dialect)};
   if (key.wide) f.add(Feature::ShaderInt64).add(Feature::ShaderFloat64);
@@ -90,37 +80,19 @@ FeatureSet reorderFeatures(const ReorderKey& key) {
 
 }  // namespace
 
-const ReorderResult& runReorder(Session& session, const ReorderKey& key, HintKind hint, uint32_t bits) {
-  const std::string id = "reorder.result." + key.name() + "." + hintName(hint) + "." + std::to_string(bits);
-  return session.shared<ReorderResult>(id, [&] {
-    Device& device = session.device(reorderFeatures(key));
-    Buffer words(device, sizeof(uint32_t) * kReorderWords * key.launch, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-    words.fill(0);
-    const uint32_t control[4] = {bits, static_cast<uint32_t>(hint), 0, 0};
-    Buffer controlBuffer = makeBuffer(device, std::span<const uint32_t>(control), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-    const Bindings bindings = Bindings().storageBuffer(0, words).storageBuffer(1, controlBuffer);
-    auto& shared = session.shared<ReorderPipeline>("reorder.pipeline." + key.name(), [&] {
-      auto p = std::make_unique<ReorderPipeline>();
-      p->layout = std::make_shared<DescriptorLayout>(device, bindings);
-      const ProbeShader shader = reorderShader(key);
-      RtPipelineDesc desc;
-      desc.raygen.push_back(addShader(desc, shader.stage, shader.file, shader.subs));
-      p->pipeline = std::make_unique<RtPipeline>(device, desc, p->layout->pipelineLayout());
-      return p;
-    });
-    DescriptorSet set(device, shared.layout, bindings);
-    Sbt sbt(device, *shared.pipeline, SbtDesc{{0, {}}, {}, {}, {}});
-    device.submit([&](VkCommandBuffer cmd) {
-      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, shared.pipeline->handle());
-      set.bind(cmd);
-      traceRays(cmd, sbt, key.launch);
-    });
-    auto r = std::make_unique<ReorderResult>();
-    r->words = words.read<uint32_t>();
-    r->counter = controlBuffer.read<uint32_t>()[2];
-    r->launch = key.launch;
-    return r;
-  });
+ReorderResult runReorder(Session& session, const ReorderKey& key, HintKind hint, uint32_t bits) {
+  // Bindings: 0 kReorderWords words per invocation, 1 control (bits, hint kind, the side-effect counter).
+  RayDispatch d;
+  d.features = reorderFeatures(key);
+  d.program.raygen = reorderShader(key);
+  const uint32_t control[4] = {bits, static_cast<uint32_t>(hint), 0, 0};
+  BufferSpec controlBuffer = BufferSpec::input(1, std::span<const uint32_t>(control));
+  controlBuffer.readBack = true;
+  d.buffers = {BufferSpec::output(0, sizeof(uint32_t) * kReorderWords * key.launch), controlBuffer};
+  d.sbt = SbtDesc{{0, {}}, {}, {}, {}};
+  d.launch.width = key.launch;
+  const DispatchOutputs& out = dispatch(session, d);
+  return {out.read<uint32_t>(0, size_t(kReorderWords) * key.launch), out.read<uint32_t>(1, 4)[2], key.launch};
 }
 
 namespace {

@@ -47,7 +47,7 @@ struct ReorderResult {
 // The pipeline's shader (for compile-only tests).
 ProbeShader reorderShader(const ReorderKey& key);
 // One dispatch per (key, hint kind, bits), cached in the session.
-const ReorderResult& runReorder(Session& session, const ReorderKey& key, HintKind hint, uint32_t bits);
+ReorderResult runReorder(Session& session, const ReorderKey& key, HintKind hint, uint32_t bits);
 
 // The CPU mirror of ser_reorder.rgen's state: word k (< kStateWords) of invocation i.
 uint32_t expectedStateWord(uint32_t i, uint32_t k, uint32_t launchSize);

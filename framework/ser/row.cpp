@@ -1,14 +1,6 @@
 #include "framework/ser/row.h"
 
-#include <memory>
-
-#include "framework/core/session.h"
-#include "framework/vk/accel.h"
-#include "framework/vk/buffer.h"
-#include "framework/vk/descriptors.h"
-#include "framework/vk/rt_pipeline.h"
-#include "framework/vk/sbt.h"
-#include "framework/vk/shader_program.h"
+#include "framework/engine/ray_dispatch.h"
 
 namespace ser {
 
@@ -43,72 +35,37 @@ Scene rowScene(RowGeometry geometry) {
   return s;
 }
 
-std::vector<ProbeShader> RowPipeline::shaders() const {
-  std::vector<ProbeShader> all = {raygen, miss, closestHit};
-  if (anyHit) all.push_back(*anyHit);
-  if (intersection) all.push_back(*intersection);
-  if (secondMiss) all.push_back(*secondMiss);
-  return all;
+RayProgram RowPipeline::program() const {
+  // Groups: raygen 0, misses 1 (and 2), then the hit group.
+  RayProgram p;
+  p.raygen = raygen;
+  p.miss = {miss};
+  if (secondMiss) p.miss.push_back(*secondMiss);
+  p.hitGroups = {HitGroupShaders{closestHit, anyHit, intersection}};
+  p.recursionDepth = recursionDepth;
+  return p;
 }
+
+std::vector<ProbeShader> RowPipeline::shaders() const { return program().shaders(); }
 
 uint32_t rowWord(uint32_t primitive, uint32_t j, bool floatLane) {
   const uint32_t w = pcgHash(primitive * 8u + j);
   return floatLane ? (w & 0x807FFFFFu) | 0x3F000000u : w;
 }
 
-namespace {
-
-struct BuiltRow {
-  std::shared_ptr<const DescriptorLayout> layout;
-  std::unique_ptr<RtPipeline> pipeline;
-};
-
-uint32_t add(RtPipelineDesc& desc, const ProbeShader& s) { return addShader(desc, s.stage, s.file, s.subs); }
-
-}  // namespace
-
 std::vector<uint32_t> runRow(Session& session, const FeatureSet& features, const RowPipeline& p,
                              RowGeometry geometry, std::vector<uint32_t> control) {
-  std::string id = "row.result." + p.name + "." + std::to_string(static_cast<int>(geometry));
-  for (uint32_t c : control) id += "." + std::to_string(c);
-  return session.shared<std::vector<uint32_t>>(id, [&] {
-    Device& device = session.device(features);
-    auto& accel = session.shared<SceneAccel>("row.accel." + std::to_string(static_cast<int>(geometry)),
-                                             [&] { return std::make_unique<SceneAccel>(device, rowScene(geometry)); });
-    Buffer words(device, sizeof(uint32_t) * kRowWords * kRowRays, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-    words.fill(0);
-    std::vector<uint32_t> c = control;
-    c.resize(kRowControlWords, 0);
-    Buffer controlBuffer = makeBuffer(device, std::span<const uint32_t>(c), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-    const Bindings bindings =
-        Bindings().accelerationStructure(0, accel.tlas()).storageBuffer(1, words).storageBuffer(2, controlBuffer);
-    auto& built = session.shared<BuiltRow>("row.pipeline." + p.name, [&] {
-      auto b = std::make_unique<BuiltRow>();
-      b->layout = std::make_shared<DescriptorLayout>(device, bindings);
-      RtPipelineDesc desc;
-      desc.raygen.push_back(add(desc, p.raygen));
-      desc.miss.push_back(add(desc, p.miss));
-      if (p.secondMiss) desc.miss.push_back(add(desc, *p.secondMiss));
-      desc.maxRecursionDepth = p.recursionDepth;
-      HitGroupDesc hit;
-      hit.closestHit = add(desc, p.closestHit);
-      if (p.anyHit) hit.anyHit = add(desc, *p.anyHit);
-      if (p.intersection) hit.intersection = add(desc, *p.intersection);
-      desc.hit.push_back(hit);
-      b->pipeline = std::make_unique<RtPipeline>(device, desc, b->layout->pipelineLayout());
-      return b;
-    });
-    DescriptorSet set(device, built.layout, bindings);
-    const SbtDesc sbtDesc = p.secondMiss ? SbtDesc{{0, {}}, {{1, {}}, {2, {}}}, {{3, {}}}, {}}
-                                         : SbtDesc{{0, {}}, {{1, {}}}, {{2, {}}}, {}};
-    Sbt sbt(device, *built.pipeline, sbtDesc);
-    device.submit([&](VkCommandBuffer cmd) {
-      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, built.pipeline->handle());
-      set.bind(cmd);
-      traceRays(cmd, sbt, kRowRays);
-    });
-    return std::make_unique<std::vector<uint32_t>>(words.read<uint32_t>());
-  });
+  // Bindings: 0 TLAS, 1 kRowWords words per ray, 2 control words.
+  const Scene scene = rowScene(geometry);
+  RayDispatch d;
+  d.features = features;
+  d.program = p.program();
+  d.scene = &scene;
+  control.resize(kRowControlWords, 0);
+  d.buffers = {BufferSpec::output(1, sizeof(uint32_t) * kRowWords * kRowRays), BufferSpec::input(2, control)};
+  d.sbt = p.secondMiss ? SbtDesc{{0, {}}, {{1, {}}, {2, {}}}, {{3, {}}}, {}} : SbtDesc{{0, {}}, {{1, {}}}, {{2, {}}}, {}};
+  d.launch.width = kRowRays;
+  return dispatch(session, d).read<uint32_t>(1, size_t(kRowWords) * kRowRays);
 }
 
 }  // namespace ser

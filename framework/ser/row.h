@@ -31,16 +31,16 @@ inline bool rowRayHits(uint32_t ray) { return ray < kRowPrimitives; }
 
 // One pipeline: raygen, one miss, one hit group of closest-hit plus an optional any-hit or intersection.
 struct RowPipeline {
-  std::string name;  // the pipeline's cache key in the session
   ProbeShader raygen, miss, closestHit;
   std::optional<ProbeShader> anyHit, intersection;
   std::optional<ProbeShader> secondMiss;  // miss record 1 (groups: raygen 0, misses 1-2, hit 3)
   uint32_t recursionDepth = 1;
+  RayProgram program() const;
   std::vector<ProbeShader> shaders() const;  // every module (for compile-only tests)
 };
 
 // Runs kRowRays rays through `pipeline` over the row of `geometry`, with `control` in binding 2; returns
-// kRowWords words per ray (a copy: the dispatch is cached in the session by pipeline name and control words).
+// kRowWords words per ray (the dispatch is cached in the session).
 std::vector<uint32_t> runRow(Session& session, const FeatureSet& features, const RowPipeline& pipeline,
                              RowGeometry geometry, std::vector<uint32_t> control);
 

@@ -57,7 +57,6 @@ RowPipeline attributePipeline(std::optional<Dialect> d, const AttributeType& t) 
     return s;
   };
   RowPipeline p;
-  p.name = std::string("attributes.") + (d ? dialectName(*d) : "core") + "." + t.name;
   p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_attributes.rgen",
               with({{"DIALECT", d ? dialectMacro(*d) : "CORE"}, {"READ_ATTR", d ? readCode(t, 4) : ""}})};
   p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row.rmiss", {}};
@@ -68,7 +67,6 @@ RowPipeline attributePipeline(std::optional<Dialect> d, const AttributeType& t) 
 
 RowPipeline positionsPipeline(std::optional<Dialect> d) {
   RowPipeline p;
-  p.name = std::string("positions.") + (d ? dialectName(*d) : "core");
   p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_positions.rgen", {{"DIALECT", d ? dialectMacro(*d) : "CORE"}}};
   p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row.rmiss", {}};
   p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_positions.rchit", {}};
@@ -77,7 +75,6 @@ RowPipeline positionsPipeline(std::optional<Dialect> d) {
 
 RowPipeline sbtIndexPipeline(Dialect d) {
   RowPipeline p;
-  p.name = std::string("sbt_index.") + dialectName(d);
   p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_sbt_index.rgen", {{"DIALECT", dialectMacro(d)}}};
   p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row.rmiss", {}};
   p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_row_plain.rchit", {}};
@@ -86,7 +83,6 @@ RowPipeline sbtIndexPipeline(Dialect d) {
 
 RowPipeline tracePayloadPipeline(std::optional<Dialect> d) {
   RowPipeline p;
-  p.name = std::string("trace_payload.") + (d ? dialectName(*d) : "core");
   if (d) {
     p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_trace_payload.rgen", {{"DIALECT", dialectMacro(*d)}}};
     p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row.rmiss", {}};
@@ -117,7 +113,6 @@ RowPipeline queryProceduralPipeline(QueryProcedural v) {
   const std::string record = hitKind ? "hoRecordFromQuery(h, q, 0u, 0, " + std::to_string(kQueryHitKind) + "u);"
                                      : "hoRecordFromQuery(h, q, 0u, " + recordLocation + ");";
   RowPipeline p;
-  p.name = std::string("query_procedural.") + queryProceduralName(v);
   p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_query_procedural.rgen",
               {{"RECORD", record},
                {"RECORD_LOCATION", recordLocation},
@@ -134,7 +129,6 @@ RowPipeline queryProceduralPipeline(QueryProcedural v) {
 
 RowPipeline missSbtIndexPipeline(bool traced) {
   RowPipeline p;
-  p.name = std::string("miss_sbt_index.") + (traced ? "traced" : "recorded");
   p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_miss_sbt_index.rgen",
               {{"TRACED", traced ? "1" : "0"}, {"FROM", traced ? "traced" : "recorded"}}};
   p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row.rmiss", {}};
@@ -145,7 +139,6 @@ RowPipeline missSbtIndexPipeline(bool traced) {
 
 RowPipeline incomingPayloadPipeline(Dialect d, Stage stage) {
   RowPipeline p;
-  p.name = std::string("incoming_payload.") + dialectName(d) + "." + stageName(stage);
   p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_incoming_payload.rgen", {}};
   const Substitutions dialect = {{"DIALECT", dialectMacro(d)}};
   if (stage == Stage::Miss) {

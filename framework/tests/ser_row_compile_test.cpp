@@ -12,7 +12,7 @@ namespace {
 
 void expectCompiles(const RowPipeline& p) {
   for (const ProbeShader& s : p.shaders())
-    EXPECT_NO_THROW(compileGlsl(instantiateFile(s.file, s.subs), s.stage, s.file)) << p.name << ": " << s.file;
+    EXPECT_NO_THROW(compileGlsl(instantiateFile(s.file, s.subs), s.stage, s.file)) << s.name();
 }
 
 TEST(RowCompile, EveryAttributeTypeInBothDialects) {

@@ -11,7 +11,7 @@ namespace {
 
 class SessionTest : public testing::Test {
  protected:
-  static void SetUpTestSuite() { instance_ = new Instance(ValidationMode::Required); }
+  static void SetUpTestSuite() { instance_ = new VulkanInstance(ValidationMode::Required); }
   static void TearDownTestSuite() {
     delete session_;
     session_ = nullptr;
@@ -21,10 +21,10 @@ class SessionTest : public testing::Test {
     if (!session_) session_ = new Session(instance_->select(""));
     return *session_;
   }
-  static Instance* instance_;
+  static VulkanInstance* instance_;
   static Session* session_;
 };
-Instance* SessionTest::instance_ = nullptr;
+VulkanInstance* SessionTest::instance_ = nullptr;
 Session* SessionTest::session_ = nullptr;
 
 Case makeCase(FeatureSet features, std::function<Result(Session&)> run) {
@@ -89,45 +89,6 @@ TEST_F(SessionTest, ValidationErrorFailsThePassingCase) {
 TEST_F(SessionTest, DeviceIsReusedForTheSameFeatures) {
   Device* first = &session().device({Feature::RayTracingPipeline});
   EXPECT_EQ(first, &session().device({Feature::RayTracingPipeline}));
-}
-
-// Mutation testing runs a mutant only against the cases that use its module: a case that only reads a shared
-// object an earlier case made (a batch's pipeline) must still name the modules that object was made from.
-TEST_F(SessionTest, UsedModulesIncludeThoseOfSharedObjectsMadeEarlier) {
-  Session s(instance_->select(""));
-  auto inner = [&] {
-    return s.shared<int>("inner", [&] {
-      s.noteModule("inner.rgen");
-      return std::make_unique<int>(1);
-    });
-  };
-  auto outer = [&] {
-    return s.shared<int>("outer", [&] {
-      inner();
-      s.noteModule("outer.rchit");
-      return std::make_unique<int>(2);
-    });
-  };
-  using Set = std::set<std::string>;
-  EXPECT_EQ(outer(), 2);
-  EXPECT_EQ(s.takeUsedModules(), (Set{"inner.rgen", "outer.rchit"}));
-  EXPECT_EQ(s.takeUsedModules(), Set{});  // taken
-  EXPECT_EQ(outer(), 2);                    // made earlier: nothing compiles, the modules still count
-  EXPECT_EQ(s.takeUsedModules(), (Set{"inner.rgen", "outer.rchit"}));
-  EXPECT_EQ(inner(), 1);
-  EXPECT_EQ(s.takeUsedModules(), Set{"inner.rgen"});
-  s.noteModule("direct.rmiss");  // compiled by the case itself, outside any shared object
-  EXPECT_EQ(s.takeUsedModules(), Set{"direct.rmiss"});
-}
-
-// A make() that throws leaves no half-made object and does not attribute later modules to its key.
-TEST_F(SessionTest, ThrowingMakeLeavesTheStackClean) {
-  Session s(instance_->select(""));
-  EXPECT_THROW(s.shared<int>("bad", [&]() -> std::unique_ptr<int> { throw std::runtime_error("no"); }), std::runtime_error);
-  s.noteModule("later.rgen");
-  s.takeUsedModules();
-  EXPECT_EQ(s.shared<int>("good", [] { return std::make_unique<int>(3); }), 3);
-  EXPECT_EQ(s.takeUsedModules(), std::set<std::string>{});
 }
 
 }  // namespace

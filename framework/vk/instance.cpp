@@ -62,7 +62,7 @@ std::optional<std::string> layerVersion(const char* name) {
 
 }  // namespace
 
-Instance::Instance(ValidationMode validation, EmulationLayer emulation) {
+VulkanInstance::VulkanInstance(ValidationMode validation, EmulationLayer emulation) {
   if (volkInitialize() != VK_SUCCESS)
     throw NoDeviceError("no Vulkan loader found (libvulkan.so.1); install one, e.g. the libvulkan1 package");
 
@@ -128,12 +128,12 @@ Instance::Instance(ValidationMode validation, EmulationLayer emulation) {
     throw NoDeviceError("the Vulkan loader found no physical device (check VK_DRIVER_FILES)");
 }
 
-Instance::~Instance() {
+VulkanInstance::~VulkanInstance() {
   if (messenger_) vkDestroyDebugUtilsMessengerEXT(instance_, messenger_, nullptr);
   if (instance_) vkDestroyInstance(instance_, nullptr);
 }
 
-const DeviceInfo& Instance::select(const std::string& selector) const {
+const DeviceInfo& VulkanInstance::select(const std::string& selector) const {
   if (selector.empty()) return devices_.front();
   if (std::all_of(selector.begin(), selector.end(), [](unsigned char c) { return std::isdigit(c); })) {
     // Too many digits for an index is no device (std::stoul would throw out_of_range).
@@ -148,12 +148,12 @@ const DeviceInfo& Instance::select(const std::string& selector) const {
   throw NoDeviceError("no Vulkan device matches --device '" + selector + "'; devices found:" + names);
 }
 
-std::unique_ptr<Instance> Instance::open(ValidationMode validation, SerEmulation emulation, const std::string& selector) {
+std::unique_ptr<VulkanInstance> VulkanInstance::open(ValidationMode validation, SerEmulation emulation, const std::string& selector) {
   EmulationLayer layer = EmulationLayer::None;
   if (emulation == SerEmulation::On) layer = EmulationLayer::Force;
-  if (emulation == SerEmulation::Auto && emulatesByDefault(Instance(ValidationMode::Off).select(selector)))
+  if (emulation == SerEmulation::Auto && emulatesByDefault(VulkanInstance(ValidationMode::Off).select(selector)))
     layer = EmulationLayer::Auto;
-  return std::make_unique<Instance>(validation, layer);
+  return std::make_unique<VulkanInstance>(validation, layer);
 }
 
 }  // namespace ser

@@ -22,14 +22,14 @@ struct NoDeviceError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-class Instance {
+class VulkanInstance {
  public:
   // With `emulation`, VK_LAYER_SER_emulation is loaded below the validation layer (so validation checks what
   // the application does with SER, never the layer's lowering), and every device is marked serEmulation.
-  explicit Instance(ValidationMode validation, EmulationLayer emulation = EmulationLayer::None);
-  ~Instance();
-  Instance(const Instance&) = delete;
-  Instance& operator=(const Instance&) = delete;
+  explicit VulkanInstance(ValidationMode validation, EmulationLayer emulation = EmulationLayer::None);
+  ~VulkanInstance();
+  VulkanInstance(const VulkanInstance&) = delete;
+  VulkanInstance& operator=(const VulkanInstance&) = delete;
 
   VkInstance handle() const { return instance_; }
   bool validationEnabled() const { return validation_; }
@@ -39,7 +39,7 @@ class Instance {
 
   // --ser-emulation: which layer mode the device `selector` needs (auto: emulatesByDefault, decided on an
   // instance without the layer), then the instance for the run.
-  static std::unique_ptr<Instance> open(ValidationMode validation, SerEmulation emulation, const std::string& selector);
+  static std::unique_ptr<VulkanInstance> open(ValidationMode validation, SerEmulation emulation, const std::string& selector);
 
  private:
   VkInstance instance_ = VK_NULL_HANDLE;

@@ -84,27 +84,27 @@ TEST(LowerSuitePipelines, ProceduralAttributesInBothDialects) {
   for (Dialect d : {Dialect::Ext, Dialect::Nv})
     for (const AttributeType& t : attributeTypes()) {
       const RowPipeline p = attributePipeline(d, t);
-      expectLowersCleanly(testutil::compileShaders(p.shaders()), p.name);
+      expectLowersCleanly(testutil::compileShaders(p.shaders()), p.raygen.name());
     }
 }
 
 TEST(LowerSuitePipelines, TriangleVertexPositionsExt) {
   // The getter is lowered only where the device has position fetch (ser_positions.cpp enables it).
   const ser::RowPipeline p = ser::positionsPipeline(ser::Dialect::Ext);
-  expectLowersCleanly(testutil::compileShaders(p.shaders()), p.name, LoweringOptions{248, true});
+  expectLowersCleanly(testutil::compileShaders(p.shaders()), p.raygen.name(), LoweringOptions{248, true});
 }
 
 TEST(LowerSuitePipelines, SbtRecordIndexInBothDialects) {
   for (ser::Dialect d : {ser::Dialect::Ext, ser::Dialect::Nv}) {
     const ser::RowPipeline p = ser::sbtIndexPipeline(d);
-    expectLowersCleanly(testutil::compileShaders(p.shaders()), p.name);
+    expectLowersCleanly(testutil::compileShaders(p.shaders()), p.raygen.name());
   }
 }
 
 TEST(LowerSuitePipelines, TracePayloadInBothDialects) {
   for (ser::Dialect d : {ser::Dialect::Ext, ser::Dialect::Nv}) {
     const ser::RowPipeline p = ser::tracePayloadPipeline(d);
-    expectLowersCleanly(testutil::compileShaders(p.shaders()), p.name);
+    expectLowersCleanly(testutil::compileShaders(p.shaders()), p.raygen.name());
   }
 }
 
@@ -118,7 +118,7 @@ TEST(LowerSuitePipelines, QueryProceduralMissIndexAndIncomingPayload) {
   for (bool traced : {false, true}) pipelines.push_back(missSbtIndexPipeline(traced));
   for (Stage stage : {Stage::ClosestHit, Stage::Miss})
     pipelines.push_back(incomingPayloadPipeline(Dialect::Ext, stage));
-  for (const RowPipeline& p : pipelines) expectLowersCleanly(testutil::compileShaders(p.shaders()), p.name);
+  for (const RowPipeline& p : pipelines) expectLowersCleanly(testutil::compileShaders(p.shaders()), p.raygen.name());
 }
 
 // The core twins use no SER: the lowering hands them back unchanged.
@@ -129,9 +129,9 @@ TEST(LowerSuitePipelines, CoreTwinsAreLeftAlone) {
   for (const RowPipeline& p : core) {
     const auto modules = testutil::compileShaders(p.shaders());
     const PipelineLowering out = lowerPipeline(stagesOf(modules), LoweringOptions{248, true});
-    EXPECT_FALSE(out.usesSer) << p.name;
+    EXPECT_FALSE(out.usesSer) << p.raygen.name();
     ASSERT_EQ(out.stages.size(), modules.size());
-    for (size_t i = 0; i < modules.size(); ++i) EXPECT_EQ(out.stages[i], modules[i].second) << p.name;
+    for (size_t i = 0; i < modules.size(); ++i) EXPECT_EQ(out.stages[i], modules[i].second) << p.raygen.name();
   }
 }
 

@@ -7,8 +7,8 @@
 namespace ser {
 
 const DeviceInfo* e2eDevice() {
-  static const std::unique_ptr<Instance> instance =
-      std::make_unique<Instance>(ValidationMode::Required, EmulationLayer::Auto);
+  static const std::unique_ptr<VulkanInstance> instance =
+      std::make_unique<VulkanInstance>(ValidationMode::Required, EmulationLayer::Auto);
   for (const DeviceInfo& d : instance->devices())
     if (d.driverId == VK_DRIVER_ID_MESA_LLVMPIPE) return &d;
   return nullptr;

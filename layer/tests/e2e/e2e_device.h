@@ -1,6 +1,5 @@
 // The lavapipe device of the end-to-end programs, opened through VK_LAYER_SER_emulation with the Khronos
-// validation layer above it. Its own translation unit: ser::Instance (framework/vk/instance.h) and
-// ser::Instance (framework/scene/scene.h) share a name.
+// validation layer above it.
 #pragma once
 
 #include "framework/vk/device_info.h"
