@@ -8,20 +8,20 @@
 namespace ser {
 namespace {
 
-struct Dialect {
-  const char* name;       // "ext" / "nv"
+struct Extension {
+  Dialect dialect;
   const char* extension;  // the extension's name
   Feature feature;
   std::optional<SerInfo> DeviceInfo::*info;
 };
 
-constexpr Dialect kDialects[] = {
-    {"ext", VK_EXT_RAY_TRACING_INVOCATION_REORDER_EXTENSION_NAME, Feature::SerExt, &DeviceInfo::serExt},
-    {"nv", VK_NV_RAY_TRACING_INVOCATION_REORDER_EXTENSION_NAME, Feature::SerNv, &DeviceInfo::serNv},
+constexpr Extension kExtensions[] = {
+    {Dialect::Ext, VK_EXT_RAY_TRACING_INVOCATION_REORDER_EXTENSION_NAME, Feature::SerExt, &DeviceInfo::serExt},
+    {Dialect::Nv, VK_NV_RAY_TRACING_INVOCATION_REORDER_EXTENSION_NAME, Feature::SerNv, &DeviceInfo::serNv},
 };
 
 // Support for a query case: only the extension must be exposed (the feature bit is what is tested).
-std::function<std::optional<std::string>(const DeviceInfo&)> exposes(const Dialect& d) {
+std::function<std::optional<std::string>(const DeviceInfo&)> exposes(const Extension& d) {
   return [&d](const DeviceInfo& info) -> std::optional<std::string> {
     if (info.*d.info) return std::nullopt;
     return std::string(d.extension) + " is not exposed by " + info.name;
@@ -29,19 +29,21 @@ std::function<std::optional<std::string>(const DeviceInfo&)> exposes(const Diale
 }
 
 // Spec version of the extension as this suite's headers define it.
-uint32_t headerSpecVersion(const Dialect& d) {
+uint32_t headerSpecVersion(const Extension& d) {
   return d.feature == Feature::SerExt ? VK_EXT_RAY_TRACING_INVOCATION_REORDER_SPEC_VERSION
                                       : VK_NV_RAY_TRACING_INVOCATION_REORDER_SPEC_VERSION;
 }
 
 std::vector<Case> queryFamily() {
   std::vector<Case> cases;
-  for (const Dialect& d : kDialects) {
-    const std::string prefix = std::string("ser.") + d.name + ".query.";
+  for (const Extension& d : kExtensions) {
+    const auto query = [&d](const char* what, const char* check) {
+      return CaseParams{.dialect = d.dialect, .family = std::string("query.") + what, .check = check};
+    };
 
     // "If the extension is supported, rayTracingInvocationReorder must be VK_TRUE" (the extension's
     // feature requirements).
-    cases.push_back({prefix + "feature.ray_tracing_invocation_reorder", {}, exposes(d), [&d](Session& s) {
+    cases.push_back({query("feature", "ray_tracing_invocation_reorder"), {}, exposes(d), nullptr, [&d](Session& s) {
                        const SerInfo& ser = *(s.info().*d.info);
                        if (!ser.feature)
                          return Result::fail(std::string(d.extension) +
@@ -50,13 +52,13 @@ std::vector<Case> queryFamily() {
                      }});
 
     // The feature can really be enabled: a device is created with it (and ray tracing pipelines).
-    cases.push_back({prefix + "feature.device_creation", {d.feature}, nullptr, [&d](Session& s) {
+    cases.push_back({query("feature", "device_creation"), {d.feature}, nullptr, nullptr, [&d](Session& s) {
                        s.device({d.feature});
                        return Result::pass(std::string("device created with ") + d.extension);
                      }});
 
     // VkRayTracingInvocationReorderModeEXT has exactly two values.
-    cases.push_back({prefix + "property.reordering_hint", {}, exposes(d), [&d](Session& s) {
+    cases.push_back({query("property", "reordering_hint"), {}, exposes(d), nullptr, [&d](Session& s) {
                        const auto hint = (s.info().*d.info)->hint;
                        if (hint != VK_RAY_TRACING_INVOCATION_REORDER_MODE_NONE_EXT &&
                            hint != VK_RAY_TRACING_INVOCATION_REORDER_MODE_REORDER_EXT)
@@ -65,7 +67,7 @@ std::vector<Case> queryFamily() {
                        return Result::pass("reordering hint " + reorderModeName(hint));
                      }});
 
-    cases.push_back({prefix + "extension.spec_version", {}, exposes(d), [&d](Session& s) {
+    cases.push_back({query("extension", "spec_version"), {}, exposes(d), nullptr, [&d](Session& s) {
                        const uint32_t v = (s.info().*d.info)->specVersion;
                        const std::string text = "spec version " + std::to_string(v);
                        if (v == 0) return Result::fail(text + ": versions start at 1");
@@ -77,8 +79,8 @@ std::vector<Case> queryFamily() {
   }
 
   // maxShaderBindingTableRecordIndex: required minimum 2^28 - 1 (the EXT's limits table).
-  cases.push_back({"ser.ext.query.property.max_shader_binding_table_record_index", {}, exposes(kDialects[0]),
-                   [](Session& s) {
+  cases.push_back({{.dialect = Dialect::Ext, .family = "query.property", .check = "max_shader_binding_table_record_index"},
+                   {}, exposes(kExtensions[0]), nullptr, [](Session& s) {
                      constexpr uint32_t kMinimum = (1u << 28) - 1;
                      const uint32_t v = s.info().serExt->maxShaderBindingTableRecordIndex.value();
                      if (v < kMinimum)
@@ -89,14 +91,14 @@ std::vector<Case> queryFamily() {
 
   // Both extensions describe the same hardware: their hints should agree. Differing hints are legal but
   // would surprise applications that pick either extension, hence a CompatibilityWarning.
-  cases.push_back({"ser.query.consistency.ext_nv_reordering_hint", {},
+  cases.push_back({{.family = "query.consistency", .check = "ext_nv_reordering_hint"}, {},
                    [](const DeviceInfo& info) -> std::optional<std::string> {
                      if (info.serExt && info.serNv) return std::nullopt;
                      return "needs both " VK_EXT_RAY_TRACING_INVOCATION_REORDER_EXTENSION_NAME " and "
                             VK_NV_RAY_TRACING_INVOCATION_REORDER_EXTENSION_NAME ", " + info.name +
                             " does not expose both";
                    },
-                   [](Session& s) {
+                   nullptr, [](Session& s) {
                      const auto ext = s.info().serExt->hint, nv = s.info().serNv->hint;
                      if (ext != nv)
                        return Result::compatibilityWarning("EXT hint " + reorderModeName(ext) + " but NV hint " +

@@ -120,7 +120,7 @@ std::vector<Case> sceneFamily() {
   for (const Scene& scene : sceneLibrary()) {
     FeatureSet features{Feature::RayTracingPipeline};
     if (skipsPrimitives(scene)) features.add(Feature::PrimitiveCulling);
-    cases.push_back({"scene." + scene.name, features, nullptr,
+    cases.push_back({{.root = Root::Scene, .scene = &scene}, features, nullptr, captureModules,
                      [&scene](Session& s) { return runScene(s, scene); }});
   }
   return cases;

@@ -82,9 +82,9 @@ std::vector<Case> activityFamily() {
   std::vector<Case> cases;
   for (Dialect d : kDialects)
     for (ActivityMode m : kModes)
-      cases.push_back({std::string("ser.") + dialectName(d) + ".reorder.activity." + activityModeName(m),
+      cases.push_back({{.dialect = d, .family = "reorder.activity", .check = activityModeName(m)},
                        {Feature::RayTracingPipeline, dialectFeature(d)}, subgroupSupport,
-                       [d, m](Session& s) { return judge(s, d, m); }});
+                       [d, m] { return activityShaders(d, m, true); }, [d, m](Session& s) { return judge(s, d, m); }});
   return cases;
 }
 

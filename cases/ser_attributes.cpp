@@ -38,19 +38,23 @@ Result checkAttributes(Session& s, std::optional<Dialect> d, const AttributeType
   return e.result();
 }
 
+Case::Modules modules(std::optional<Dialect> d, const AttributeType& t) {
+  return [d, &t] { return attributePipeline(d, t).shaders(); };
+}
+
 std::vector<Case> attributesFamily() {
   std::vector<Case> cases;
   for (Dialect d : {Dialect::Ext, Dialect::Nv})
     for (const AttributeType& t : attributeTypes())
       for (bool executed : {false, true})
-        cases.push_back({std::string("ser.") + dialectName(d) + ".procedural_attributes." + t.name +
-                             (executed ? ".executed_closest_hit" : ".hit_object"),
-                         {Feature::RayTracingPipeline, dialectFeature(d)}, nullptr,
+        cases.push_back({{.dialect = d, .family = "procedural_attributes", .check = t.name,
+                          .variant = executed ? "executed_closest_hit" : "hit_object"},
+                         {Feature::RayTracingPipeline, dialectFeature(d)}, nullptr, modules(d, t),
                          [d, &t, executed](Session& s) { return checkAttributes(s, d, t, executed); }});
   // The same intersection and closest-hit on core ray tracing: the row and its expected words, everywhere.
   for (const AttributeType& t : attributeTypes())
-    cases.push_back({"core.procedural_attributes." + t.name, {Feature::RayTracingPipeline}, nullptr,
-                     [&t](Session& s) { return checkAttributes(s, std::nullopt, t, true); }});
+    cases.push_back({{.root = Root::Core, .family = "procedural_attributes", .check = t.name}, {Feature::RayTracingPipeline},
+                     nullptr, modules(std::nullopt, t), [&t](Session& s) { return checkAttributes(s, std::nullopt, t, true); }});
   return cases;
 }
 

@@ -107,8 +107,6 @@ std::function<std::optional<std::string>(const DeviceInfo&)> fromQuerySupport(Co
   };
 }
 
-// Where a ray query that confirms every triangle candidate commits what traceRayEXT commits: triangles
-// only, and no any-hit program that ignores or terminates.
 // What a probe's cases need on a scene: a pipeline trace of its SkipTriangles / SkipAABBs rays needs
 // rayTraversalPrimitiveCulling (raytraversal.adoc, Ray Primitive Culling); record-from-query traces them with a
 // ray query, for which rayQuery (already required) is enough.
@@ -119,6 +117,13 @@ FeatureSet sceneFeatures(const FeatureSet& base, const ProbeKey& key, const Scen
   return f;
 }
 
+// A probe case's modules: its pipeline's.
+Case::Modules probeModules(const ProbeKey& key) {
+  return [key] { return probePipelineModules(key); };
+}
+
+// Where a ray query that confirms every triangle candidate commits what traceRayEXT commits: triangles
+// only, and no any-hit program that ignores or terminates.
 bool queryMatchesTrace(const Scene& s) {
   for (const Blas& b : s.blases)
     for (const Geometry& g : b.geometries)
@@ -145,11 +150,14 @@ std::vector<Case> hitObjectFamily() {
           for (const Getter& g : hitObjectGetters())
             if (!(g.extOnly && dialect != Dialect::Ext) && (g.kinds & kinds)) applicable.push_back(&g);
           const SceneData* data = d.get();
+          const auto params = [&](const char* check) {
+            return CaseParams{.dialect = dialect, .construct = constructName(construct), .check = check, .stage = stage,
+                              .scene = data->scene};
+          };
           for (const Getter* g : applicable) {
             if (construct == Construct::TraceSetSbtIndex && !setSbtIndexChecks(*g)) continue;
-            const std::string name = std::string("ser.") + dialectName(dialect) + "." + constructName(construct) +
-                                     "." + g->name + "." + stageName(stage) + "." + d->scene->name;
-            cases.push_back({name, sceneFeatures(probeFeatures(dialect, construct), key, *d->scene), fromQuerySupport(construct),
+            cases.push_back({params(g->name), sceneFeatures(probeFeatures(dialect, construct), key, *d->scene),
+                             fromQuerySupport(construct), probeModules(key),
                              [key, data, g](Session& s) { return runGetters(s, key, *data, {g}); }});
             // Execute with a payload of another type and location than the trace's (ray generation, where
             // no primary trace fixes the payload type): the executed shader must see and fill that one, and
@@ -157,9 +165,9 @@ std::vector<Case> hitObjectFamily() {
             if (std::string(g->name) == "execute" && stage == Stage::Raygen && !isFromQuery(construct)) {
               ProbeKey other = key;
               other.otherPayload = true;
-              cases.push_back({std::string("ser.") + dialectName(dialect) + "." + constructName(construct) +
-                                   ".execute_other_payload_type." + stageName(stage) + "." + d->scene->name,
+              cases.push_back({params("execute_other_payload_type"),
                                sceneFeatures(probeFeatures(dialect, construct), other, *d->scene), nullptr,
+                               probeModules(other),
                                [other, data, applicable](Session& s) { return runGetters(s, other, *data, applicable); }});
             }
           }
@@ -167,13 +175,6 @@ std::vector<Case> hitObjectFamily() {
       }
     }
   return cases;
-}
-
-// The library's core scenes; the extreme ones (numerical stress) add nothing to reorder coverage.
-bool coreScene(const Scene& s) {
-  for (const char* prefix : {"extreme_", "watertight_", "grazing_", "degenerate_"})
-    if (s.name.rfind(prefix, 0) == 0) return false;
-  return true;
 }
 
 // ser.<dialect>.reorder.hit_object.<form>.<getter>.<scene>: reorderThread(h) between trace and use, and the
@@ -194,9 +195,10 @@ std::vector<Case> reorderHitObjectFamily() {
       if (!probeReorderExists(dialect, r)) continue;
       const ProbeKey key{dialect, Construct::Trace, Stage::Raygen, r};
       const FeatureSet features = base | FeatureSet{dialectFeature(dialect)};
-      const std::string prefix = std::string("ser.") + dialectName(dialect) + ".reorder.hit_object." + probeReorderName(r) + ".";
       for (const auto& d : sceneData()) {
         const SceneData* data = d.get();
+        const CaseParams params{.dialect = dialect, .family = "reorder.hit_object", .construct = probeReorderName(r),
+                                .scene = data->scene};
         if (probeReorderHasHint(r)) {
           if (d->scene->name != "multi_instance" && d->scene->name != "mixed_triangles_aabbs") continue;
           for (uint32_t bits = 0; bits <= 32; ++bits)
@@ -205,13 +207,16 @@ std::vector<Case> reorderHitObjectFamily() {
               // The fused trace form takes its hint before it traces: a hint taken from the hit would be
               // read from the still empty object, a constant that `uniform` already covers.
               if (r == ProbeReorder::TraceReorderExecuteHint && hintFromHit(h)) continue;
-              cases.push_back({prefix + "bits_" + std::to_string(bits) + "." + probeHintName(h) + "." + d->scene->name,
-                               sceneFeatures(features, key, *d->scene), nullptr,
+              CaseParams hinted = params;
+              hinted.hintBits = bits;
+              hinted.check = probeHintName(h);
+              cases.push_back({hinted, sceneFeatures(features, key, *d->scene), nullptr, probeModules(key),
                                [key, data, all, h, bits](Session& s) { return runGetters(s, key, *data, all, h, bits); }});
             }
           continue;
         }
-        if (!coreScene(*d->scene)) continue;
+        // The extreme scenes (numerical stress) add nothing to reorder coverage.
+        if (d->scene->extreme) continue;
         if (r == ProbeReorder::TwoObjects || r == ProbeReorder::BothPayloads) {
           // Every getter of the traced object, and beside it the recorded miss or the payloads' words.
           std::vector<const Getter*> both = all;
@@ -219,14 +224,15 @@ std::vector<Case> reorderHitObjectFamily() {
           // BothPayloads reorders with a per-lane hint of 8 bits (its reorder is a hinted one).
           const ProbeHint hint = r == ProbeReorder::BothPayloads ? ProbeHint::PerLane : ProbeHint::Zero;
           const uint32_t bits = r == ProbeReorder::BothPayloads ? 8 : 0;
-          cases.push_back({prefix + d->scene->name, sceneFeatures(features, key, *d->scene), nullptr, [key, data, both, hint, bits](Session& s) {
-                             return runGetters(s, key, *data, both, hint, bits);
-                           }});
+          cases.push_back({params, sceneFeatures(features, key, *d->scene), nullptr, probeModules(key),
+                           [key, data, both, hint, bits](Session& s) { return runGetters(s, key, *data, both, hint, bits); }});
           continue;
         }
         for (const Getter& g : hitObjectGetters()) {
           if (g.extOnly && dialect != Dialect::Ext) continue;
-          cases.push_back({prefix + g.name + "." + d->scene->name, sceneFeatures(features, key, *d->scene), nullptr,
+          CaseParams checked = params;
+          checked.check = g.name;
+          cases.push_back({checked, sceneFeatures(features, key, *d->scene), nullptr, probeModules(key),
                            [key, data, &g](Session& s) { return runGetters(s, key, *data, {&g}); }});
         }
       }

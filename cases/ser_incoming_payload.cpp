@@ -39,8 +39,9 @@ std::vector<Case> incomingPayloadFamily() {
   // OpHitObjectExecuteShaderEXT but requires RayPayloadKHR for OpHitObjectExecuteShaderNV.
   for (Dialect d : {Dialect::Ext})
     for (Stage stage : {Stage::ClosestHit, Stage::Miss})
-      cases.push_back({std::string("ser.") + dialectName(d) + ".execute_incoming_payload." + stageName(stage),
+      cases.push_back({{.dialect = d, .family = "execute_incoming_payload", .stage = stage},
                        {Feature::RayTracingPipeline, dialectFeature(d)}, nullptr,
+                       [d, stage] { return incomingPayloadPipeline(d, stage).shaders(); },
                        [d, stage](Session& s) { return checkIncoming(s, d, stage); }});
   return cases;
 }

@@ -34,8 +34,9 @@ Result checkMissIndex(Session& s, bool traced) {
 std::vector<Case> missSbtIndexFamily() {
   std::vector<Case> cases;
   for (bool traced : {false, true})
-    cases.push_back({std::string("ser.ext.set_sbt_record_index_miss.") + (traced ? "traced" : "record_miss"),
+    cases.push_back({{.dialect = Dialect::Ext, .family = "set_sbt_record_index_miss", .check = traced ? "traced" : "record_miss"},
                      {Feature::RayTracingPipeline, Feature::SerExt}, nullptr,
+                     [traced] { return missSbtIndexPipeline(traced).shaders(); },
                      [traced](Session& s) { return checkMissIndex(s, traced); }});
   return cases;
 }

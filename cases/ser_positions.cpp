@@ -43,13 +43,18 @@ Result checkPositions(Session& s, std::optional<Dialect> d, bool executed) {
 
 std::vector<Case> positionsFamily() {
   const FeatureSet ext{Feature::RayTracingPipeline, Feature::PositionFetch, Feature::SerExt};
+  const auto modules = [](std::optional<Dialect> d) -> Case::Modules {
+    return [d] { return positionsPipeline(d).shaders(); };
+  };
+  const CaseParams base{.dialect = Dialect::Ext, .family = "triangle_vertex_positions"};
+  CaseParams hitObject = base, executed = base;
+  hitObject.check = "hit_object";
+  executed.check = "executed_closest_hit";
   return {
-      {"ser.ext.triangle_vertex_positions.hit_object", ext, nullptr,
-       [](Session& s) { return checkPositions(s, Dialect::Ext, false); }},
-      {"ser.ext.triangle_vertex_positions.executed_closest_hit", ext, nullptr,
-       [](Session& s) { return checkPositions(s, Dialect::Ext, true); }},
-      {"core.triangle_vertex_positions", {Feature::RayTracingPipeline, Feature::PositionFetch}, nullptr,
-       [](Session& s) { return checkPositions(s, std::nullopt, true); }},
+      {hitObject, ext, nullptr, modules(Dialect::Ext), [](Session& s) { return checkPositions(s, Dialect::Ext, false); }},
+      {executed, ext, nullptr, modules(Dialect::Ext), [](Session& s) { return checkPositions(s, Dialect::Ext, true); }},
+      {{.root = Root::Core, .family = "triangle_vertex_positions"}, {Feature::RayTracingPipeline, Feature::PositionFetch},
+       nullptr, modules(std::nullopt), [](Session& s) { return checkPositions(s, std::nullopt, true); }},
   };
 }
 

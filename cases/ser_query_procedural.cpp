@@ -66,9 +66,10 @@ std::optional<std::string> hitKindOverload(const DeviceInfo& info) {
 std::vector<Case> queryProceduralFamily() {
   std::vector<Case> cases;
   for (QueryProcedural v : kVariants)
-    cases.push_back({std::string("ser.ext.record_from_query_procedural.") + queryProceduralName(v),
+    cases.push_back({{.dialect = Dialect::Ext, .family = "record_from_query_procedural", .check = queryProceduralName(v)},
                      {Feature::RayTracingPipeline, Feature::SerExt, Feature::RayQuery},
                      v == QueryProcedural::HitKind ? hitKindOverload : nullptr,
+                     [v] { return queryProceduralPipeline(v).shaders(); },
                      [v](Session& s) { return checkQueryProcedural(s, v); }});
   return cases;
 }

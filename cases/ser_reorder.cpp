@@ -104,10 +104,12 @@ std::optional<std::string> subgroupSupport(const DeviceInfo& info) {
   return std::nullopt;
 }
 
-Case makeCase(std::string name, ReorderKey key, HintKind hint, uint32_t bits, Check check) {
+Case makeCase(CaseParams params, ReorderKey key, HintKind hint, uint32_t bits, Check check) {
   FeatureSet f{Feature::RayTracingPipeline, dialectFeature(key.dialect)};
   if (key.wide) f.add(Feature::ShaderInt64).add(Feature::ShaderFloat64);
-  return {std::move(name), f, subgroupSupport, [key, hint, bits, check](Session& s) {
+  params.dialect = key.dialect;
+  return {std::move(params), f, subgroupSupport, [key] { return std::vector<ShaderModule>{reorderShader(key)}; },
+          [key, hint, bits, check](Session& s) {
             const ReorderResult& r = runReorder(s, key, hint, bits);
             Expectations e("invocation");
             check(r, e);
@@ -118,32 +120,34 @@ Case makeCase(std::string name, ReorderKey key, HintKind hint, uint32_t bits, Ch
 std::vector<Case> reorderFamily() {
   std::vector<Case> cases;
   for (Dialect d : kDialects) {
-    const std::string prefix = std::string("ser.") + dialectName(d) + ".reorder.";
+    const auto params = [](const char* what, const char* check, const char* shape) {
+      return CaseParams{.family = std::string("reorder.") + what, .check = check, .variant = shape};
+    };
     // Every bit count 0..32 with every kind of hint: the hint's low `bits` bits count, the rest is ignored.
     for (uint32_t bits = 0; bits <= 32; ++bits)
       for (HintKind h : kHints)
-        cases.push_back(makeCase(prefix + "hint.bits_" + std::to_string(bits) + "." + hintName(h),
+        cases.push_back(makeCase({.family = "reorder.hint", .hintBits = bits, .check = hintName(h)},
                                  {d, ReorderShape::Hint, false}, h, bits,
                                  [](const ReorderResult& r, Expectations& e) { checkAll(r, e, ReorderShape::Hint, false); }));
     // Large launches (many subgroups, most of them reordered away from where they started): everything at once.
     for (uint32_t launch : kLargeLaunches)
-      cases.push_back(makeCase(prefix + "large_launch." + std::to_string(launch) + ".per_lane",
+      cases.push_back(makeCase({.family = "reorder.large_launch", .launch = launch, .check = hintName(HintKind::PerLane)},
                                {d, ReorderShape::Hint, false, launch}, HintKind::PerLane, 16,
                                [](const ReorderResult& r, Expectations& e) { checkAll(r, e, ReorderShape::Hint, false); }));
     for (ReorderShape shape : kShapes) {
-      const std::string s = shapeName(shape);
+      const char* s = shapeName(shape);
       for (const StateType& t : kTypes)
-        cases.push_back(makeCase(prefix + "live_state." + t.name + "." + s, {d, shape, t.wide}, kShapeHint, kShapeBits,
+        cases.push_back(makeCase(params("live_state", t.name, s), {d, shape, t.wide}, kShapeHint, kShapeBits,
                                  [t](const ReorderResult& r, Expectations& e) { checkState(r, e, t.first, t.count); }));
-      cases.push_back(makeCase(prefix + "side_effects.atomic_counter." + s, {d, shape, false}, kShapeHint, kShapeBits,
+      cases.push_back(makeCase(params("side_effects", "atomic_counter", s), {d, shape, false}, kShapeHint, kShapeBits,
                                [](const ReorderResult& r, Expectations& e) { checkSideEffects(r, e, true); }));
-      cases.push_back(makeCase(prefix + "side_effects.per_invocation_slot." + s, {d, shape, false}, kShapeHint,
+      cases.push_back(makeCase(params("side_effects", "per_invocation_slot", s), {d, shape, false}, kShapeHint,
                                kShapeBits, [](const ReorderResult& r, Expectations& e) { checkSideEffects(r, e, false); }));
-      cases.push_back(makeCase(prefix + "subgroup.ballot_count_equals_add." + s, {d, shape, false}, kShapeHint,
+      cases.push_back(makeCase(params("subgroup", "ballot_count_equals_add", s), {d, shape, false}, kShapeHint,
                                kShapeBits, [](const ReorderResult& r, Expectations& e) { checkSubgroup(r, e, false); }));
-      cases.push_back(makeCase(prefix + "subgroup.active_lanes_within_size." + s, {d, shape, false}, kShapeHint,
+      cases.push_back(makeCase(params("subgroup", "active_lanes_within_size", s), {d, shape, false}, kShapeHint,
                                kShapeBits, [](const ReorderResult& r, Expectations& e) { checkSubgroup(r, e, true); }));
-      cases.push_back(makeCase(prefix + "control_flow.reorder_count." + s, {d, shape, false}, kShapeHint, kShapeBits,
+      cases.push_back(makeCase(params("control_flow", "reorder_count", s), {d, shape, false}, kShapeHint, kShapeBits,
                                [shape](const ReorderResult& r, Expectations& e) {
                                  for (uint32_t i = 0; i < r.launch; ++i)
                                    e.equal(i, "reorders performed", expectedReorders(shape, i), word(r, i, kReordersWord));

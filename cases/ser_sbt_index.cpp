@@ -62,9 +62,9 @@ std::vector<Case> sbtIndexFamily() {
   for (Dialect d : {Dialect::Ext, Dialect::Nv})
     for (const IndexValue& v : kValues) {
       if (v.deviceMax && d != Dialect::Ext) continue;
-      cases.push_back({std::string("ser.") + dialectName(d) + ".sbt_record_index." + v.name,
+      cases.push_back({{.dialect = d, .family = "sbt_record_index", .check = v.name},
                        {Feature::RayTracingPipeline, dialectFeature(d)}, nullptr,
-                       [d, &v](Session& s) { return checkIndex(s, d, v); }});
+                       [d] { return sbtIndexPipeline(d).shaders(); }, [d, &v](Session& s) { return checkIndex(s, d, v); }});
     }
   return cases;
 }

@@ -40,10 +40,12 @@ const std::pair<const char*, Check> kChecks[] = {
      }},
 };
 
-Case makeCase(std::string name, std::optional<Dialect> d, const Check& check) {
+// No dialect: the core twin.
+Case makeCase(const char* name, std::optional<Dialect> d, const Check& check) {
   FeatureSet f{Feature::RayTracingPipeline};
   if (d) f.add(dialectFeature(*d));
-  return {std::move(name), f, nullptr, [d, f, &check](Session& s) {
+  const CaseParams params{.root = d ? Root::Ser : Root::Core, .dialect = d, .family = "trace_payload", .check = name};
+  return {params, f, nullptr, [d] { return tracePayloadPipeline(d).shaders(); }, [d, f, &check](Session& s) {
             const RowPipeline pipeline = tracePayloadPipeline(d);
             const auto w = runRow(s, f, pipeline, RowGeometry::NonOpaqueTriangles, {});
             Expectations e("ray");
@@ -61,12 +63,12 @@ std::vector<Case> tracePayloadFamily() {
   std::vector<Case> cases;
   for (Dialect d : {Dialect::Ext, Dialect::Nv})
     for (const auto& [name, check] : kChecks)
-      cases.push_back(makeCase(std::string("ser.") + dialectName(d) + ".trace_payload." + name, d, check));
+      cases.push_back(makeCase(name, d, check));
   // core.trace_payload.*: the same any-hit under traceRayEXT, so lavapipe checks the row, the any-hit
   // semantics (one invocation, writes kept where it ignores) and the expected words.
-  cases.push_back(makeCase("core.trace_payload.written_by_any_hit", std::nullopt, kChecks[0].second));
-  cases.push_back(makeCase("core.trace_payload.state_after_any_hit", std::nullopt, kChecks[1].second));
-  cases.push_back(makeCase("core.trace_payload.closest_hit_or_miss", std::nullopt, kCoreMarker));
+  cases.push_back(makeCase(kChecks[0].first, std::nullopt, kChecks[0].second));
+  cases.push_back(makeCase(kChecks[1].first, std::nullopt, kChecks[1].second));
+  cases.push_back(makeCase("closest_hit_or_miss", std::nullopt, kCoreMarker));
   return cases;
 }
 

@@ -35,9 +35,10 @@ constexpr SmokeRay kRays[] = {{0.25f, 0.25f, 0}, {0.5f, 0.125f, 1}, {0.125f, 0.7
 
 bool hits(const SmokeRay& r) { return r.x > 0 && r.y > 0 && r.x + r.y < 1; }
 
-Scene smokeScene() {
+Scene buildSmokeScene() {
   Scene s;
   s.name = "single_triangle";
+  s.smoke = true;
   s.blases.push_back({{Geometry{Triangles{{{0, 0, 2}, {1, 0, 2}, {0, 1, 2}}, {0, 1, 2}}, true}}});
   s.instances.push_back(Instance{});
   s.hitGroups.push_back({});
@@ -54,20 +55,35 @@ Scene smokeScene() {
   return s;
 }
 
+// Static: the case's parameters point at it.
+const Scene& smokeScene() {
+  static const Scene scene = buildSmokeScene();
+  return scene;
+}
+
+// Raygen, the two miss records' modules, closest-hit.
+std::vector<ShaderModule> smokeModules() {
+  return {{VK_SHADER_STAGE_RAYGEN_BIT_KHR, "smoke.rgen", {}},
+          {VK_SHADER_STAGE_MISS_BIT_KHR, "smoke.rmiss", {{"MISS_ID", "0"}}},
+          {VK_SHADER_STAGE_MISS_BIT_KHR, "smoke.rmiss", {{"MISS_ID", "1"}}},
+          {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "smoke.rchit", {}}};
+}
+
 Result runSmoke(Session& session) {
   Device& device = session.device({Feature::RayTracingPipeline});
-  const Scene scene = smokeScene();
+  const Scene& scene = smokeScene();
   SceneAccel accel(device, scene);
   Buffer rays = makeBuffer(device, std::span<const Ray>(scene.rays), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
   Buffer out(device, sizeof(SmokeOutput) * scene.rays.size(), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
   out.fill(0xFF);
   DescriptorSet set(device, Bindings().accelerationStructure(0, accel.tlas()).storageBuffer(1, rays).storageBuffer(2, out));
 
+  const std::vector<ShaderModule> m = smokeModules();
   RtPipelineDesc desc;
-  desc.raygen.push_back(addShader(desc, VK_SHADER_STAGE_RAYGEN_BIT_KHR, "smoke.rgen"));
-  desc.miss.push_back(addShader(desc, VK_SHADER_STAGE_MISS_BIT_KHR, "smoke.rmiss", {{"MISS_ID", "0"}}));
-  desc.miss.push_back(addShader(desc, VK_SHADER_STAGE_MISS_BIT_KHR, "smoke.rmiss", {{"MISS_ID", "1"}}));
-  desc.hit.push_back({addShader(desc, VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "smoke.rchit")});
+  desc.raygen.push_back(addShader(desc, m[0].stage, m[0].file, m[0].subs));
+  desc.miss.push_back(addShader(desc, m[1].stage, m[1].file, m[1].subs));
+  desc.miss.push_back(addShader(desc, m[2].stage, m[2].file, m[2].subs));
+  desc.hit.push_back({addShader(desc, m[3].stage, m[3].file, m[3].subs)});
   RtPipeline pipeline(device, desc, set.pipelineLayout());
   Sbt sbt(device, pipeline, {{0}, {{1}, {2}}, {{3}}, {}});
 
@@ -98,7 +114,8 @@ Result runSmoke(Session& session) {
 }
 
 std::vector<Case> smokeFamily() {
-  return {Case{"core.smoke.single_triangle", {Feature::RayTracingPipeline}, nullptr, runSmoke}};
+  return {Case{{.root = Root::Core, .family = "smoke", .scene = &smokeScene()}, {Feature::RayTracingPipeline}, nullptr,
+               smokeModules, runSmoke}};
 }
 
 }  // namespace

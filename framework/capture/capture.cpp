@@ -32,16 +32,30 @@ Bindings captureBindings(VkAccelerationStructureKHR tlas, const Buffer& rays, co
       .storageBuffer(4, boxes);
 }
 
+// Raygen, miss, the triangle and the sphere closest-hit (captureModules adds the scene hit groups' after them).
+std::vector<ShaderModule> captureShaders() {
+  return {{VK_SHADER_STAGE_RAYGEN_BIT_KHR, "capture.rgen", {}},
+          {VK_SHADER_STAGE_MISS_BIT_KHR, "capture.rmiss", {}},
+          {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "capture_triangle.rchit", {}},
+          {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "capture_sphere.rchit", {}}};
+}
+
 RtPipelineDesc captureDesc() {
+  const std::vector<ShaderModule> s = captureShaders();
   RtPipelineDesc d;
-  d.raygen.push_back(addShader(d, VK_SHADER_STAGE_RAYGEN_BIT_KHR, "capture.rgen"));
-  d.miss.push_back(addShader(d, VK_SHADER_STAGE_MISS_BIT_KHR, "capture.rmiss"));
-  addSceneHitGroups(d, addShader(d, VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "capture_triangle.rchit"),
-                    addShader(d, VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "capture_sphere.rchit"));
+  d.raygen.push_back(addShader(d, s[0].stage, s[0].file));
+  d.miss.push_back(addShader(d, s[1].stage, s[1].file));
+  addSceneHitGroups(d, addShader(d, s[2].stage, s[2].file), addShader(d, s[3].stage, s[3].file));
   return d;
 }
 
 }  // namespace
+
+std::vector<ShaderModule> captureModules() {
+  std::vector<ShaderModule> modules = captureShaders();
+  for (ShaderModule& m : sceneHitGroupModules()) modules.push_back(std::move(m));
+  return modules;
+}
 
 std::vector<CaptureRecord> captureScene(Session& session, const Scene& scene) {
   Device& device = session.device({Feature::RayTracingPipeline});

@@ -8,6 +8,7 @@
 
 #include "framework/reference/hit_record.h"
 #include "framework/scene/scene.h"
+#include "framework/shader/module.h"
 
 namespace ser {
 
@@ -46,6 +47,8 @@ inline constexpr uint32_t kCaptureNone = 0xDEAD;  // neither shader ran (SkipClo
 
 // Traces every ray of `scene` through the capture pipeline on the session's ray tracing device.
 std::vector<CaptureRecord> captureScene(Session& session, const Scene& scene);
+// Every module the capture pipeline compiles (what a scene case declares).
+std::vector<ShaderModule> captureModules();
 
 // The record as the reference model's HitRecord (hit-only fields filled only for hits).
 HitRecord toHitRecord(const CaptureRecord& r, bool proceduralAttributes);

@@ -34,11 +34,21 @@ std::vector<uint8_t> recordId(uint32_t id) {
 
 }  // namespace
 
-void addSceneHitGroups(RtPipelineDesc& d, uint32_t triangleHit, uint32_t sphereHit) {
-  const uint32_t sphere = addShader(d, VK_SHADER_STAGE_INTERSECTION_BIT_KHR, "intersection_sphere.rint");
-  std::map<AnyHit, uint32_t> anyHits;
+std::vector<ShaderModule> sceneHitGroupModules() {
+  std::vector<ShaderModule> modules = {{VK_SHADER_STAGE_INTERSECTION_BIT_KHR, "intersection_sphere.rint", {}}};
   for (AnyHit a : kAnyHits)
-    if (anyHitFile(a)) anyHits[a] = addShader(d, VK_SHADER_STAGE_ANY_HIT_BIT_KHR, anyHitFile(a));
+    if (anyHitFile(a)) modules.push_back({VK_SHADER_STAGE_ANY_HIT_BIT_KHR, anyHitFile(a), {}});
+  return modules;
+}
+
+void addSceneHitGroups(RtPipelineDesc& d, uint32_t triangleHit, uint32_t sphereHit) {
+  std::vector<uint32_t> added;  // in sceneHitGroupModules order
+  for (const ShaderModule& m : sceneHitGroupModules()) added.push_back(addShader(d, m.stage, m.file, m.subs));
+  const uint32_t sphere = added[0];
+  std::map<AnyHit, uint32_t> anyHits;
+  size_t next = 1;
+  for (AnyHit a : kAnyHits)
+    if (anyHitFile(a)) anyHits[a] = added[next++];
   for (IntersectionProgram p : kPrograms)
     for (AnyHit a : kAnyHits) {
       HitGroupDesc g;

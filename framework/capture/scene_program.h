@@ -9,12 +9,16 @@
 #include <vector>
 
 #include "framework/scene/scene.h"
+#include "framework/shader/module.h"
 #include "framework/vk/rt_pipeline.h"
 #include "framework/vk/sbt.h"
 
 namespace ser {
 
-// Adds the intersection and any-hit modules and the eight hit groups (after the caller's raygen and miss).
+// The intersection and any-hit modules of those hit groups: the sphere intersection first, then one any-hit
+// per AnyHit program (Accept, Ignore, Terminate).
+std::vector<ShaderModule> sceneHitGroupModules();
+// Adds those modules and the eight hit groups (after the caller's raygen and miss).
 void addSceneHitGroups(RtPipelineDesc& desc, uint32_t triangleClosestHit, uint32_t sphereClosestHit);
 // Raygen record, one miss record per Scene::missCount, one hit record per Scene::hitGroups entry.
 SbtDesc sceneSbt(const Scene& scene);

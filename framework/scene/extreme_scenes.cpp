@@ -241,6 +241,7 @@ Scene directionLengths() {
 Scene tRangeEdges() {
   Scene s;
   s.name = "extreme_t_range";
+  s.smoke = true;
   s.blases.push_back({{square(0, 0, 1, 0), square(0, 0, 1, -1)}});
   s.blases.push_back({{Geometry{Aabbs{{{{2, 0, 0}, {3, 1, 1}}}}, true}}});
   Instance tri, sph;
@@ -391,7 +392,7 @@ Scene degenerate() {
 }  // namespace
 
 std::vector<Scene> extremeScenes() {
-  return {instanceScale("extreme_instance_scale_1em20", 1e-20f, {0, 0, 0}, false, 0xFFFFFF),
+  std::vector<Scene> scenes = {instanceScale("extreme_instance_scale_1em20", 1e-20f, {0, 0, 0}, false, 0xFFFFFF),
           instanceScale("extreme_instance_scale_1em10", 1e-10f, {1e-9f, 0, 0}, false, 1),
           instanceScale("extreme_instance_scale_1e10", 1e10f, {0, 1e11f, 0}, false, 2),
           instanceScale("extreme_instance_scale_1e20", 1e20f, {0, -3e20f, 0}, false, 3),
@@ -407,6 +408,8 @@ std::vector<Scene> extremeScenes() {
           watertightIcosahedron(),
           grazing(),
           degenerate()};
+  for (Scene& s : scenes) s.extreme = true;
+  return scenes;
 }
 
 }  // namespace ser

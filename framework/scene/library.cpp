@@ -48,6 +48,7 @@ std::vector<Ray> withFlags(std::vector<Ray> rays, uint32_t flags) {
 Scene singleTriangle() {
   Scene s;
   s.name = "single_triangle";
+  s.smoke = true;
   s.blases.push_back({{rightTriangle(0)}});
   s.instances.push_back({});
   s.hitGroups.push_back({});
@@ -90,6 +91,7 @@ Scene multiGeometry() {
 Scene multiInstance() {
   Scene s;
   s.name = "multi_instance";
+  s.smoke = true;
   s.blases.push_back({{quad(0)}});
   Instance a;
   a.transform = Transform::translation({0, 0, 0});
@@ -189,6 +191,7 @@ Scene opacity() {
 Scene aabbSpheres() {
   Scene s;
   s.name = "aabb_spheres";
+  s.smoke = true;
   s.blases.push_back({{Geometry{Aabbs{{{{0, 0, 0}, {1, 1, 1}}, {{2, 0, 0}, {4, 2, 2}}, {{0, 3, 0}, {1, 5, 0.5f}}}}, true}}});
   s.instances.push_back({});
   s.hitGroups.push_back({AnyHit::None, IntersectionProgram::Sphere});
@@ -211,6 +214,7 @@ Scene aabbSpheres() {
 Scene mixed() {
   Scene s;
   s.name = "mixed_triangles_aabbs";
+  s.smoke = true;
   s.blases.push_back({{quad(0)}});
   s.blases.push_back({{Geometry{Aabbs{{{{0, 0, -0.5f}, {1, 1, 0.5f}}}}, true},
                        Geometry{Aabbs{{{{1.25f, 0, -0.3f}, {1.85f, 0.6f, 0.3f}}, {{0, 1.25f, -0.25f}, {0.5f, 1.75f, 0.25f}}}}, true}}});
@@ -251,6 +255,7 @@ Scene mixed() {
 Scene misses() {
   Scene s;
   s.name = "misses";
+  s.smoke = true;
   s.blases.push_back({{quad(0)}});
   Instance in;
   in.mask = 0x10;

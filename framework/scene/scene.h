@@ -142,6 +142,12 @@ struct Scene {
   // whose transform's determinant is outside the float range). Its mismatches are QualityWarnings, not Fails;
   // the same checks are hard failures on every other scene.
   std::string beyondFloat;
+  // Tags the run tiers read (framework/core/tier.h). smoke: one of the few scenes that between them have
+  // triangles, AABBs, both in one BLAS, transformed instances, misses and t-range edges, run in every tier.
+  // extreme: a scene at the numerical edges (extreme_scenes.h), whose numerics do not depend on the stage
+  // holding a hit object.
+  bool smoke = false;
+  bool extreme = false;
 };
 
 // Whether some ray of the scene carries SkipTrianglesKHR or SkipAABBsKHR: a pipeline trace of it needs

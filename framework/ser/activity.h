@@ -57,11 +57,7 @@ uint32_t activityExpectedKey(uint32_t ray);
 // The scene (geometry and instances; rays are made in the shader from the launch index).
 const Scene& activityScene();
 
-struct ActivityShader {
-  VkShaderStageFlagBits stage;
-  std::string file;
-  Substitutions subs;
-};
+using ActivityShader = ShaderModule;
 // Every module of the pipeline: raygen, miss, then one closest-hit per material. Compiles without a device.
 std::vector<ActivityShader> activityShaders(Dialect dialect, ActivityMode mode, bool record);
 

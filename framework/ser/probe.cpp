@@ -12,8 +12,6 @@
 
 namespace ser {
 
-const char* dialectName(Dialect d) { return d == Dialect::Ext ? "ext" : "nv"; }
-
 const char* constructName(Construct c) {
   switch (c) {
     case Construct::Trace: return "trace";
@@ -24,15 +22,6 @@ const char* constructName(Construct c) {
     case Construct::TraceSetSbtIndex: return "set_sbt_record_index";
     case Construct::FromQuery: return "record_from_query";
     case Construct::FromQueryHitKind: return "record_from_query_hit_kind";
-  }
-  return "?";
-}
-
-const char* stageName(Stage s) {
-  switch (s) {
-    case Stage::Raygen: return "raygen";
-    case Stage::ClosestHit: return "closest_hit";
-    case Stage::Miss: return "miss";
   }
   return "?";
 }
@@ -273,6 +262,12 @@ std::vector<ProbeShader> probeShaders(const ProbeKey& key) {
       {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_probe_sphere.rchit",
        with("PROBE_IN_CLOSEST_HIT", key.stage == Stage::ClosestHit)},
   };
+}
+
+std::vector<ShaderModule> probePipelineModules(const ProbeKey& key) {
+  std::vector<ShaderModule> modules = probeShaders(key);
+  for (ShaderModule& m : sceneHitGroupModules()) modules.push_back(std::move(m));
+  return modules;
 }
 
 namespace {

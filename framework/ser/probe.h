@@ -7,8 +7,9 @@
 #include <vector>
 
 #include "framework/capture/capture.h"
+#include "framework/core/case_params.h"
 #include "framework/scene/scene.h"
-#include "framework/shader/templates.h"
+#include "framework/shader/module.h"
 #include "framework/vk/features.h"
 
 #include <volk.h>
@@ -17,7 +18,6 @@ namespace ser {
 
 class Session;
 
-enum class Dialect { Ext, Nv };
 // How the hit object is made.
 enum class Construct {
   Trace,
@@ -30,12 +30,9 @@ enum class Construct {
   FromQueryHitKind,    // EXT spec version 2: the overload with a hitKind (ignored for triangles)
 };
 bool isFromQuery(Construct c);
-// The stage that makes and uses it.
-enum class Stage { Raygen, ClosestHit, Miss };
+// Dialect and Stage (the stage that makes and uses it): framework/core/case_params.h.
 
-const char* dialectName(Dialect d);      // "ext", "nv"
 const char* constructName(Construct c);  // "trace", "record_miss", ...
-const char* stageName(Stage s);          // "raygen", "closest_hit", "miss"
 bool constructExists(Dialect d, Construct c);  // record-hit forms are NV only, set-SBT-index EXT only
 Feature dialectFeature(Dialect d);
 // What a probe's device needs: ray tracing pipelines, the dialect's SER, and ray queries for record-from-query.
@@ -144,13 +141,11 @@ struct ProbeResult {
   std::vector<CaptureRecord> executions;
 };
 
-// The shader files and substitutions of the probe pipeline: what is compiled (also without a device).
-struct ProbeShader {
-  VkShaderStageFlagBits stage;
-  std::string file;
-  Substitutions subs;
-};
+// The shader files and substitutions of the probe pipeline's own modules (raygen, miss, the two closest-hits).
+using ProbeShader = ShaderModule;
 std::vector<ProbeShader> probeShaders(const ProbeKey& key);
+// Every module its pipeline compiles: those and the scene hit groups' (what a probe case declares).
+std::vector<ShaderModule> probePipelineModules(const ProbeKey& key);
 // Every probe pipeline of both dialects (each construct and stage, reorder form, other-payload execute): what
 // the compile tests and the layer's lowering tests go through.
 std::vector<ProbeKey> allProbeKeys();

@@ -28,7 +28,7 @@ Instance* SessionTest::instance_ = nullptr;
 Session* SessionTest::session_ = nullptr;
 
 Case makeCase(FeatureSet features, std::function<Result(Session&)> run) {
-  return Case{"test.case", features, nullptr, std::move(run)};
+  return Case{{.root = Root::Core, .family = "test", .check = "case"}, features, nullptr, nullptr, std::move(run)};
 }
 
 // rayTraversalPrimitiveCulling comes with ray tracing wherever the device has it (framework/core/session.cpp),

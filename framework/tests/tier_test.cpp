@@ -1,10 +1,21 @@
-// Tiers are decided by case name: each family's axes land in the tier the README promises.
+// Tiers follow from typed parameters and scene tags: each family's axes land in the tier the README promises,
+// whatever the number of parts its names have.
+#include <set>
+
 #include <gtest/gtest.h>
 
 #include "framework/core/tier.h"
+#include "framework/scene/extreme_scenes.h"
+#include "framework/scene/library.h"
 
 namespace ser {
 namespace {
+
+const Scene* scene(const char* name) { return &sceneNamed(name); }
+
+CaseParams hitObject(Stage stage, const char* sceneName) {
+  return {.dialect = Dialect::Nv, .construct = "trace", .check = "instance_id", .stage = stage, .scene = scene(sceneName)};
+}
 
 TEST(Tier, ParsesTheThreeNamesOnly) {
   EXPECT_EQ(parseTier("smoke"), Tier::Smoke);
@@ -15,51 +26,80 @@ TEST(Tier, ParsesTheThreeNamesOnly) {
   EXPECT_STREQ(tierName(Tier::Default), "default");
 }
 
+TEST(Tier, SceneTagsAreTheSixSmokeScenesAndTheExtremeLibrary) {
+  std::set<std::string> smoke, extreme, extremeLibrary;
+  for (const Scene& s : sceneLibrary()) {
+    if (s.smoke) smoke.insert(s.name);
+    if (s.extreme) extreme.insert(s.name);
+  }
+  for (const Scene& s : extremeScenes()) extremeLibrary.insert(s.name);
+  EXPECT_EQ(smoke, (std::set<std::string>{"single_triangle", "multi_instance", "aabb_spheres", "mixed_triangles_aabbs",
+                                          "misses", "extreme_t_range"}));
+  EXPECT_EQ(extreme, extremeLibrary);
+  EXPECT_EQ(extreme.size(), 16u);
+}
+
 TEST(Tier, ScenesSplitIntoSmokeAndDefault) {
-  EXPECT_EQ(tierOf("scene.single_triangle"), Tier::Smoke);
-  EXPECT_EQ(tierOf("scene.aabb_spheres"), Tier::Smoke);
-  EXPECT_EQ(tierOf("scene.oblique_transformed"), Tier::Default);
-  EXPECT_EQ(tierOf("scene.extreme_instance_scale_1e20"), Tier::Default);  // every scene is validated by default
-  EXPECT_EQ(tierOf("core.smoke.single_triangle"), Tier::Smoke);
+  const auto sceneCase = [](const char* name) { return tierOf(CaseParams{.root = Root::Scene, .scene = scene(name)}); };
+  EXPECT_EQ(sceneCase("single_triangle"), Tier::Smoke);
+  EXPECT_EQ(sceneCase("aabb_spheres"), Tier::Smoke);
+  EXPECT_EQ(sceneCase("oblique_transformed"), Tier::Default);
+  EXPECT_EQ(sceneCase("extreme_instance_scale_1e20"), Tier::Default);  // every scene is validated by default
+  EXPECT_EQ(tierOf(CaseParams{.root = Root::Core, .family = "procedural_attributes", .check = "vec3"}), Tier::Smoke);
 }
 
 TEST(Tier, HitObjectFamiliesByStageAndScene) {
-  EXPECT_EQ(tierOf("ser.nv.trace.instance_id.raygen.multi_instance"), Tier::Smoke);
-  EXPECT_EQ(tierOf("ser.nv.trace.instance_id.closest_hit.multi_instance"), Tier::Default);
-  EXPECT_EQ(tierOf("ser.ext.record_miss.is_miss.miss.misses"), Tier::Default);
-  EXPECT_EQ(tierOf("ser.nv.record_hit.hit_kind.raygen.facing_and_culling"), Tier::Default);
-  EXPECT_EQ(tierOf("ser.nv.trace.ray_t_max.raygen.extreme_t_range"), Tier::Smoke);
-  EXPECT_EQ(tierOf("ser.nv.trace.ray_t_max.closest_hit.extreme_t_range"), Tier::Default);
-  EXPECT_EQ(tierOf("ser.nv.trace.ray_t_max.raygen.extreme_values"), Tier::Default);
-  EXPECT_EQ(tierOf("ser.nv.trace.ray_t_max.closest_hit.extreme_values"), Tier::Full);
-  EXPECT_EQ(tierOf("ser.ext.trace.attributes.miss.watertight_cube"), Tier::Full);
-  EXPECT_EQ(tierOf("ser.ext.trace.attributes.closest_hit.grazing_rays"), Tier::Full);
+  EXPECT_EQ(tierOf(hitObject(Stage::Raygen, "multi_instance")), Tier::Smoke);
+  EXPECT_EQ(tierOf(hitObject(Stage::ClosestHit, "multi_instance")), Tier::Default);
+  EXPECT_EQ(tierOf(hitObject(Stage::Miss, "misses")), Tier::Default);
+  EXPECT_EQ(tierOf(hitObject(Stage::Raygen, "facing_and_culling")), Tier::Default);
+  EXPECT_EQ(tierOf(hitObject(Stage::Raygen, "extreme_t_range")), Tier::Smoke);  // smoke and extreme: smoke wins
+  EXPECT_EQ(tierOf(hitObject(Stage::ClosestHit, "extreme_t_range")), Tier::Default);
+  EXPECT_EQ(tierOf(hitObject(Stage::Raygen, "extreme_values")), Tier::Default);
+  EXPECT_EQ(tierOf(hitObject(Stage::ClosestHit, "extreme_values")), Tier::Full);
+  EXPECT_EQ(tierOf(hitObject(Stage::Miss, "watertight_cube")), Tier::Full);
+  EXPECT_EQ(tierOf(hitObject(Stage::ClosestHit, "grazing_rays")), Tier::Full);
 }
 
-TEST(Tier, ReorderHintBitsAndHitObjectForms) {
-  for (const char* bits : {"0", "1", "16", "32"})
-    EXPECT_EQ(tierOf(std::string("ser.nv.reorder.hint.bits_") + bits + ".per_lane"), Tier::Smoke) << bits;
-  for (const char* bits : {"2", "3", "4", "8", "15", "17", "24", "31"})
-    EXPECT_EQ(tierOf(std::string("ser.ext.reorder.hint.bits_") + bits + ".zero"), Tier::Default) << bits;
-  for (const char* bits : {"5", "9", "23", "30"})
-    EXPECT_EQ(tierOf(std::string("ser.ext.reorder.hint.bits_") + bits + ".all_ones"), Tier::Full) << bits;
-  EXPECT_EQ(tierOf("ser.nv.reorder.hit_object.execute_then_reorder.attributes.aabb_spheres"), Tier::Smoke);
-  EXPECT_EQ(tierOf("ser.nv.reorder.hit_object.two_hit_objects.any_hit_accept"), Tier::Default);
-  EXPECT_EQ(tierOf("ser.nv.reorder.hit_object.two_hit_objects.extreme_values"), Tier::Default);
-  EXPECT_EQ(tierOf("ser.nv.reorder.hit_object.thread_hint.bits_16.per_lane.multi_instance"), Tier::Smoke);
-  EXPECT_EQ(tierOf("ser.nv.reorder.hit_object.thread_hint.bits_9.instance_id.mixed_triangles_aabbs"), Tier::Full);
-  EXPECT_EQ(tierOf("ser.nv.reorder.hit_object.both_payloads.multi_instance"), Tier::Smoke);
-  EXPECT_EQ(tierOf("ser.nv.reorder.large_launch.65536.per_lane"), Tier::Default);
-  EXPECT_EQ(tierOf("ser.nv.reorder.live_state.int64.raygen"), Tier::Smoke);
-  EXPECT_EQ(tierOf("ser.ext.query.property.reordering_hint"), Tier::Smoke);
-  EXPECT_EQ(tierOf("ser.query.consistency.ext_nv_reordering_hint"), Tier::Smoke);
+TEST(Tier, ReorderHintBitsAndLaunches) {
+  const auto hint = [](uint32_t bits) {
+    return tierOf(CaseParams{.dialect = Dialect::Ext, .family = "reorder.hint", .hintBits = bits, .check = "zero"});
+  };
+  for (uint32_t bits : {0, 1, 16, 32}) EXPECT_EQ(hint(bits), Tier::Smoke) << bits;
+  for (uint32_t bits : {2, 3, 4, 8, 15, 17, 24, 31}) EXPECT_EQ(hint(bits), Tier::Default) << bits;
+  for (uint32_t bits : {5, 9, 23, 30}) EXPECT_EQ(hint(bits), Tier::Full) << bits;
+  EXPECT_EQ(tierOf(CaseParams{.dialect = Dialect::Nv, .family = "reorder.large_launch", .launch = 65536, .check = "per_lane"}),
+            Tier::Default);
+  EXPECT_EQ(tierOf(CaseParams{.dialect = Dialect::Nv, .family = "reorder.live_state", .check = "int64", .variant = "loop"}),
+            Tier::Smoke);
 }
 
-TEST(Tier, EachTierHoldsTheSmallerOnes) {
-  const std::string name = "ser.nv.trace.instance_id.closest_hit.multi_instance";
-  EXPECT_FALSE(inTier(name, Tier::Smoke));
-  EXPECT_TRUE(inTier(name, Tier::Default));
-  EXPECT_TRUE(inTier(name, Tier::Full));
+TEST(Tier, ACaseIsInTheLargestTierOfItsParameters) {
+  CaseParams p{.dialect = Dialect::Nv, .family = "reorder.hit_object", .construct = "thread_hint", .hintBits = 16,
+               .check = "per_lane", .scene = scene("multi_instance")};
+  EXPECT_EQ(tierOf(p), Tier::Smoke);
+  p.hintBits = 9;
+  EXPECT_EQ(tierOf(p), Tier::Full);  // the bit count
+  p.hintBits = 16;
+  p.scene = scene("oblique_transformed");
+  EXPECT_EQ(tierOf(p), Tier::Default);  // the scene
+  p.stage = Stage::ClosestHit;
+  p.scene = scene("extreme_values");
+  EXPECT_EQ(tierOf(p), Tier::Full);  // the scene in that stage
+}
+
+// The positional parser this replaces read a sixth name part as the scene: a family with other shapes got the
+// tier of whatever stood there. The tier now ignores how many parts the labels make.
+TEST(Tier, TheNumberOfNamePartsDoesNotMatter) {
+  for (const char* family : {"", "one", "one.two", "one.two.three.four.five"}) {
+    CaseParams p{.dialect = Dialect::Ext, .family = family, .construct = "trace", .check = "a", .variant = "b"};
+    EXPECT_EQ(tierOf(p), Tier::Smoke) << family;
+    p.stage = Stage::ClosestHit;
+    p.scene = scene("watertight_cube");
+    EXPECT_EQ(tierOf(p), Tier::Full) << family;
+    p.stage.reset();
+    EXPECT_EQ(tierOf(p), Tier::Default) << family;
+  }
 }
 
 }  // namespace

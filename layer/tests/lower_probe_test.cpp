@@ -141,12 +141,10 @@ TEST(LowerSuitePipelines, ActivityInEveryModeAndDialect) {
   using namespace ser;
   for (Dialect d : {Dialect::Ext, Dialect::Nv})
     for (ActivityMode mode : {ActivityMode::HitObject, ActivityMode::HitObjectHint, ActivityMode::HintOnly})
-      for (bool record : {false, true}) {
-        std::vector<ProbeShader> shaders;
-        for (const ActivityShader& s : activityShaders(d, mode, record)) shaders.push_back({s.stage, s.file, s.subs});
-        expectLowersCleanly(testutil::compileShaders(shaders), std::string("activity.") + dialectName(d) + "." +
-                                                               activityModeName(mode) + (record ? ".record" : ""));
-      }
+      for (bool record : {false, true})
+        expectLowersCleanly(testutil::compileShaders(activityShaders(d, mode, record)),
+                            std::string("activity.") + dialectName(d) + "." + activityModeName(mode) +
+                                (record ? ".record" : ""));
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
-// The reorder-activity and benchmark shaders compile and pass spirv-val in both dialects and every mode,
-// whether or not a driver can run them; and the coherence arithmetic, on hand-made records.
+// The reorder-activity and benchmark pipelines: the benchmark's compile and pass spirv-val in both dialects and
+// every mode, whether or not a driver can run them; the plain mode uses no SER; the scene's keys; and the
+// coherence arithmetic, on hand-made records.
 #include <set>
 
 #include <gtest/gtest.h>
@@ -13,13 +14,13 @@ namespace {
 constexpr ActivityMode kAllModes[] = {ActivityMode::Plain, ActivityMode::HitObject, ActivityMode::HitObjectHint,
                                       ActivityMode::HintOnly};
 
-TEST(ActivityCompile, EveryModuleOfEveryModeInBothDialectsCompilesAndValidates) {
+// The recording pipelines are the activity cases' (they declare them: cases/tests/declared_modules_test.cpp);
+// the benchmark (bench/) times them without recording, and its baseline is the plain mode.
+TEST(ActivityCompile, TheNonRecordingPipelinesOfEveryModeInBothDialectsCompileAndValidate) {
   for (Dialect d : {Dialect::Ext, Dialect::Nv})
     for (ActivityMode m : kAllModes)
-      for (bool record : {false, true})
-        for (const ActivityShader& s : activityShaders(d, m, record))
-          EXPECT_NO_THROW(compileGlsl(instantiateFile(s.file, s.subs), s.stage, s.file))
-              << dialectName(d) << " " << activityModeName(m) << (record ? " recording " : " ") << s.file;
+      for (const ActivityShader& s : activityShaders(d, m, false))
+        EXPECT_NO_THROW(s.compile()) << dialectName(d) << " " << activityModeName(m) << " " << s.name();
 }
 
 TEST(ActivityCompile, PlainModeUsesNoSer) {
