@@ -119,10 +119,10 @@ Case makeCase(CaseParams params, ReorderKey key, HintKind hint, uint32_t bits, C
 
 std::vector<Case> reorderFamily() {
   std::vector<Case> cases;
+  const auto params = [](const char* what, const char* check, const char* shape) {
+    return CaseParams{.family = std::string("reorder.") + what, .check = check, .variant = shape};
+  };
   for (Dialect d : kDialects) {
-    const auto params = [](const char* what, const char* check, const char* shape) {
-      return CaseParams{.family = std::string("reorder.") + what, .check = check, .variant = shape};
-    };
     // Every bit count 0..32 with every kind of hint: the hint's low `bits` bits count, the rest is ignored.
     for (uint32_t bits = 0; bits <= 32; ++bits)
       for (HintKind h : kHints)
