@@ -30,9 +30,10 @@ constexpr SmokeRay kRays[] = {{0.25f, 0.25f, 0}, {0.5f, 0.125f, 1}, {0.125f, 0.7
 
 bool hits(const SmokeRay& r) { return r.x > 0 && r.y > 0 && r.x + r.y < 1; }
 
-Scene smokeScene() {
+Scene buildSmokeScene() {
   Scene s;
   s.name = "single_triangle";
+  s.smoke = true;
   s.blases.push_back({{Geometry{Triangles{{{0, 0, 2}, {1, 0, 2}, {0, 1, 2}}, {0, 1, 2}}, true}}});
   s.instances.push_back(Instance{});
   s.hitGroups.push_back({});
@@ -49,15 +50,30 @@ Scene smokeScene() {
   return s;
 }
 
+// Static: the case's parameters point at it.
+const Scene& smokeScene() {
+  static const Scene scene = buildSmokeScene();
+  return scene;
+}
+
+// Raygen, the two miss shaders, closest-hit.
+RayProgram smokeProgram() {
+  RayProgram p;
+  p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "smoke.rgen", {}};
+  p.miss = {{VK_SHADER_STAGE_MISS_BIT_KHR, "smoke.rmiss", {{"MISS_ID", "0"}}},
+            {VK_SHADER_STAGE_MISS_BIT_KHR, "smoke.rmiss", {{"MISS_ID", "1"}}}};
+  p.hitGroups = {HitGroupShaders{ShaderModule{VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "smoke.rchit", {}}}};
+  return p;
+}
+
+std::vector<ShaderModule> smokeModules() { return smokeProgram().shaders(); }
+
 Result runSmoke(Session& session) {
   // Bindings: 0 TLAS, 1 rays, 2 outputs. Groups: raygen 0, misses 1 and 2, hit 3.
-  const Scene scene = smokeScene();
+  const Scene& scene = smokeScene();
   RayDispatch d;
   d.features = {Feature::RayTracingPipeline};
-  d.program.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "smoke.rgen", {}};
-  d.program.miss = {{VK_SHADER_STAGE_MISS_BIT_KHR, "smoke.rmiss", {{"MISS_ID", "0"}}},
-                    {VK_SHADER_STAGE_MISS_BIT_KHR, "smoke.rmiss", {{"MISS_ID", "1"}}}};
-  d.program.hitGroups = {HitGroupShaders{Shader{VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "smoke.rchit", {}}}};
+  d.program = smokeProgram();
   d.scene = &scene;
   d.buffers = {BufferSpec::input(1, scene.rays), BufferSpec::output(2, sizeof(SmokeOutput) * scene.rays.size(), 0xFF)};
   d.sbt = {{0}, {{1}, {2}}, {{3}}, {}};
@@ -84,7 +100,8 @@ Result runSmoke(Session& session) {
 }
 
 std::vector<Case> smokeFamily() {
-  return {Case{"core.smoke.single_triangle", {Feature::RayTracingPipeline}, nullptr, runSmoke}};
+  return {Case{{.root = Root::Core, .family = "smoke", .scene = &smokeScene()}, {Feature::RayTracingPipeline}, nullptr,
+               smokeModules, runSmoke}};
 }
 
 }  // namespace

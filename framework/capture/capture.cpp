@@ -20,6 +20,8 @@ RayProgram captureProgram() {
 
 }  // namespace
 
+std::vector<ShaderModule> captureModules() { return captureProgram().shaders(); }
+
 std::vector<CaptureRecord> captureScene(Session& session, const Scene& scene) {
   // Bindings: 0 TLAS, 1 rays, 2 records, 3 box table, 4 boxes.
   RayDispatch d;

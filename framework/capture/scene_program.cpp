@@ -33,17 +33,17 @@ std::vector<uint8_t> recordId(uint32_t id) {
 
 }  // namespace
 
-std::vector<Shader> sceneHitShaders() {
-  std::vector<Shader> all = {{VK_SHADER_STAGE_INTERSECTION_BIT_KHR, "intersection_sphere.rint", {}}};
+std::vector<ShaderModule> sceneHitGroupModules() {
+  std::vector<ShaderModule> modules = {{VK_SHADER_STAGE_INTERSECTION_BIT_KHR, "intersection_sphere.rint", {}}};
   for (AnyHit a : kAnyHits)
-    if (anyHitFile(a)) all.push_back({VK_SHADER_STAGE_ANY_HIT_BIT_KHR, anyHitFile(a), {}});
-  return all;
+    if (anyHitFile(a)) modules.push_back({VK_SHADER_STAGE_ANY_HIT_BIT_KHR, anyHitFile(a), {}});
+  return modules;
 }
 
 void addSceneHitGroups(RtPipelineDesc& d, uint32_t triangleHit, uint32_t sphereHit) {
-  // sceneHitShaders(): the intersection program, then the any-hit programs in kAnyHits order.
+  // sceneHitGroupModules(): the intersection program, then the any-hit programs in kAnyHits order.
   std::vector<uint32_t> modules;
-  for (const Shader& s : sceneHitShaders()) modules.push_back(addShader(d, s.stage, s.file, s.subs));
+  for (const ShaderModule& m : sceneHitGroupModules()) modules.push_back(addShader(d, m.stage, m.file, m.subs));
   for (IntersectionProgram p : kPrograms)
     for (AnyHit a : kAnyHits) {
       HitGroupDesc g;

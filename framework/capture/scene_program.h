@@ -11,14 +11,16 @@
 #include "framework/engine/ray_dispatch.h"
 #include "framework/engine/ray_program.h"
 #include "framework/scene/scene.h"
+#include "framework/shader/module.h"
 #include "framework/vk/rt_pipeline.h"
 #include "framework/vk/sbt.h"
 
 namespace ser {
 
-// The intersection and any-hit modules the hit groups add (what a program of them also depends on).
-std::vector<Shader> sceneHitShaders();
-// Adds the intersection and any-hit modules and the eight hit groups (after the caller's raygen and miss).
+// The intersection and any-hit modules of those hit groups: the sphere intersection first, then one any-hit
+// per AnyHit program (Accept, Ignore, Terminate).
+std::vector<ShaderModule> sceneHitGroupModules();
+// Adds those modules and the eight hit groups (after the caller's raygen and miss).
 void addSceneHitGroups(RtPipelineDesc& desc, uint32_t triangleClosestHit, uint32_t sphereClosestHit);
 // Raygen record, one miss record per Scene::missCount, one hit record per Scene::hitGroups entry.
 SbtDesc sceneSbt(const Scene& scene);

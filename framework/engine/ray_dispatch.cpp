@@ -115,7 +115,7 @@ DispatchOutputs PreparedDispatch::read() const {
 const DispatchOutputs& dispatch(Session& session, const RayDispatch& d) {
   Device& device = session.device(d.features);
   // Every case that reads these outputs depends on the program's modules, also when an earlier case ran it.
-  for (const Shader& s : d.program.shaders()) session.noteModule(s.name());
+  for (const ShaderModule& s : d.program.shaders()) session.noteModule(s.name());
   DeviceCache& cache = session.cache();
   return cache.outputs(d.key(), [&] {
     const BuiltProgram& built = cache.program(device, d);

@@ -5,10 +5,8 @@
 
 namespace ser {
 
-std::string Shader::name() const { return moduleName(file, subs); }
-
-std::vector<Shader> RayProgram::shaders() const {
-  std::vector<Shader> all = {raygen};
+std::vector<ShaderModule> RayProgram::shaders() const {
+  std::vector<ShaderModule> all = {raygen};
   all.insert(all.end(), miss.begin(), miss.end());
   for (const HitGroupShaders& g : hitGroups)
     for (const auto* s : {&g.closestHit, &g.anyHit, &g.intersection})
@@ -16,7 +14,7 @@ std::vector<Shader> RayProgram::shaders() const {
   if (sceneHitGroups) {
     all.push_back(sceneHitGroups->triangleClosestHit);
     all.push_back(sceneHitGroups->sphereClosestHit);
-    for (Shader& s : sceneHitShaders()) all.push_back(std::move(s));
+    for (ShaderModule& m : sceneHitGroupModules()) all.push_back(std::move(m));
   }
   return all;
 }
@@ -24,9 +22,9 @@ std::vector<Shader> RayProgram::shaders() const {
 std::string RayProgram::key() const {
   // Module names alone would let two programs with the same modules in different roles collide: each
   // group is spelt out, with the recursion depth.
-  auto opt = [](const std::optional<Shader>& s) { return s ? s->name() : std::string("-"); };
+  auto opt = [](const std::optional<ShaderModule>& s) { return s ? s->name() : std::string("-"); };
   std::string k = "raygen " + raygen.name();
-  for (const Shader& m : miss) k += "|miss " + m.name();
+  for (const ShaderModule& m : miss) k += "|miss " + m.name();
   for (const HitGroupShaders& g : hitGroups)
     k += "|hit " + opt(g.closestHit) + "," + opt(g.anyHit) + "," + opt(g.intersection);
   if (sceneHitGroups) k += "|scene " + sceneHitGroups->triangleClosestHit.name() + "," + sceneHitGroups->sphereClosestHit.name();
@@ -36,9 +34,9 @@ std::string RayProgram::key() const {
 RtPipelineDesc RayProgram::compile() const {
   RtPipelineDesc d;
   d.maxRecursionDepth = recursionDepth;
-  auto add = [&](const Shader& s) { return addShader(d, s.stage, s.file, s.subs); };
+  auto add = [&](const ShaderModule& s) { return addShader(d, s.stage, s.file, s.subs); };
   d.raygen.push_back(add(raygen));
-  for (const Shader& m : miss) d.miss.push_back(add(m));
+  for (const ShaderModule& m : miss) d.miss.push_back(add(m));
   for (const HitGroupShaders& g : hitGroups) {
     HitGroupDesc h;
     if (g.closestHit) h.closestHit = add(*g.closestHit);

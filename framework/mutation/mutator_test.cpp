@@ -35,7 +35,7 @@ std::vector<uint32_t> compileFile(const std::string& file, VkShaderStageFlagBits
 // The probe's ray generation shader (or shader `index` of the probe pipeline), optionally with substitution
 // points overridden.
 Words compileProbe(const ProbeKey& key, size_t index = 0, const Substitutions& overrides = {}) {
-  ProbeShader s = probeShaders(key)[index];
+  ShaderModule s = probeShaders(key)[index];
   for (const auto& [k, v] : overrides) s.subs[k] = v;
   return compileGlsl(instantiateFile(s.file, s.subs), s.stage, s.file);
 }
@@ -393,7 +393,7 @@ TEST(Mutator, ExecuteOtherPayloadTakesEachOtherPayloadVariable) {
     EXPECT_FALSE(apply(spirv, op, 2));
   }
   // The activity shader has a single payload variable: no site.
-  const ActivityShader a = activityShaders(Dialect::Ext, ActivityMode::HitObject, false)[0];
+  const ShaderModule a = activityShaders(Dialect::Ext, ActivityMode::HitObject, false)[0];
   const auto activity = compileFile(a.file, a.stage, a.subs);
   ASSERT_EQ(payloadVariables(activity).size(), 1u);
   ASSERT_EQ(countOpcode(activity, Op::OpHitObjectExecuteShaderEXT), 1u);
@@ -448,33 +448,33 @@ TEST(Mutator, HintBitsMovesTheConstantBitCountByOne) {
     const Op withHint = d == Dialect::Ext ? Op::OpReorderThreadWithHintEXT : Op::OpReorderThreadWithHintNV;
     const Op withObject = d == Dialect::Ext ? Op::OpReorderThreadWithHitObjectEXT : Op::OpReorderThreadWithHitObjectNV;
     // reorderThread(pcgHash(i), 3u); reorderThread(pcgHash(i + 1u), 16u); reorderThread(0u, 0u): 0 - 1 has no site.
-    const ProbeShader repeated = reorderShader({d, ReorderShape::Repeated, false});
+    const ShaderModule repeated = reorderShader({d, ReorderShape::Repeated, false});
     const auto r = compileFile(repeated.file, repeated.stage, repeated.subs);
     ASSERT_EQ(countOpcode(r, withHint), 3u);
     check(r, plus, withHint, 2, {{3, 4}, {16, 17}, {0, 1}}, dn + " reorder.repeated");
     check(r, minus, withHint, 2, {{3, 2}, {16, 15}}, dn + " reorder.repeated");
     // The loop: reorderThread(pcgHash(i + k), 4u).
-    const ProbeShader loop = reorderShader({d, ReorderShape::Loop, false});
+    const ShaderModule loop = reorderShader({d, ReorderShape::Loop, false});
     const auto l = compileFile(loop.file, loop.stage, loop.subs);
     check(l, plus, withHint, 2, {{4, 5}}, dn + " reorder.loop");
     check(l, minus, withHint, 2, {{4, 3}}, dn + " reorder.loop");
     // The bit count read from a buffer: no site.
-    const ProbeShader hint = reorderShader({d, ReorderShape::Hint, false});
+    const ShaderModule hint = reorderShader({d, ReorderShape::Hint, false});
     const auto h = compileFile(hint.file, hint.stage, hint.subs);
     ASSERT_EQ(countOpcode(h, withHint), 1u);
     EXPECT_EQ(countSites(h, plus), 0u);
     EXPECT_EQ(countSites(h, minus), 0u);
     EXPECT_EQ(countSites(compileProbe({d, Construct::Trace, Stage::Raygen, ProbeReorder::ThreadHint}), plus), 0u);
     // The activity shader: reorderThread(h, key, 4u), and reorderThread(key, 4u).
-    const ActivityShader ah = activityShaders(d, ActivityMode::HitObjectHint, false)[0];
+    const ShaderModule ah = activityShaders(d, ActivityMode::HitObjectHint, false)[0];
     const auto a = compileFile(ah.file, ah.stage, ah.subs);
     check(a, plus, withObject, 3, {{kActivityHintBits, kActivityHintBits + 1}}, dn + " activity.hit_object_hint");
     check(a, minus, withObject, 3, {{kActivityHintBits, kActivityHintBits - 1}}, dn + " activity.hit_object_hint");
-    const ActivityShader ao = activityShaders(d, ActivityMode::HintOnly, false)[0];
+    const ShaderModule ao = activityShaders(d, ActivityMode::HintOnly, false)[0];
     check(compileFile(ao.file, ao.stage, ao.subs), plus, withHint, 2, {{kActivityHintBits, kActivityHintBits + 1}},
           dn + " activity.hint_only");
     // No hint, no site.
-    const ActivityShader an = activityShaders(d, ActivityMode::HitObject, false)[0];
+    const ShaderModule an = activityShaders(d, ActivityMode::HitObject, false)[0];
     EXPECT_EQ(countSites(compileFile(an.file, an.stage, an.subs), plus), 0u);
   }
   // The fused EXT forms with a constant bit count (the probe's execute and construction points).
@@ -712,7 +712,7 @@ class NvRules : public testing::Test {
  protected:
   // Every mutant of operator `id` in shader `index` of the probe `key`, described as ser-mutate does.
   std::vector<Mutant> mutants(const ProbeKey& key, size_t index, const std::string& id) {
-    const ProbeShader shader = probeShaders(key)[index];
+    const ShaderModule shader = probeShaders(key)[index];
     const Words spirv = compileGlsl(instantiateFile(shader.file, shader.subs), shader.stage, shader.file);
     ops_.push_back(find(id));
     std::vector<Mutant> out;

@@ -74,11 +74,11 @@ RayProgram activityProgram(Dialect dialect, ActivityMode mode, bool record) {
                {"REORDER", reorderCode(mode)}}};
   p.miss = {{VK_SHADER_STAGE_MISS_BIT_KHR, "ser_activity.rmiss", {}}};
   for (uint32_t m = 0; m < kActivityMaterials; ++m)
-    p.hitGroups.push_back({Shader{VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_activity.rchit", {{"MATERIAL", std::to_string(m)}}}});
+    p.hitGroups.push_back({ShaderModule{VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_activity.rchit", {{"MATERIAL", std::to_string(m)}}}});
   return p;
 }
 
-std::vector<ActivityShader> activityShaders(Dialect dialect, ActivityMode mode, bool record) {
+std::vector<ShaderModule> activityShaders(Dialect dialect, ActivityMode mode, bool record) {
   return activityProgram(dialect, mode, record).shaders();
 }
 

@@ -50,11 +50,10 @@ uint32_t activityExpectedKey(uint32_t ray);
 // The scene (geometry and instances; rays are made in the shader from the launch index).
 const Scene& activityScene();
 
-using ActivityShader = Shader;
 // The program: raygen, miss, then one hit group per material (hit record m runs material m's closest-hit).
 RayProgram activityProgram(Dialect dialect, ActivityMode mode, bool record);
 // Every module of it, in that order. Compiles without a device.
-std::vector<ActivityShader> activityShaders(Dialect dialect, ActivityMode mode, bool record);
+std::vector<ShaderModule> activityShaders(Dialect dialect, ActivityMode mode, bool record);
 
 // The dispatch of `rays` invocations over activityScene(): bindings 0 TLAS, 1 the per-ray results, 2 when
 // recording kActivityWords words per invocation (the output). `results` DeviceLocal keeps the per-ray

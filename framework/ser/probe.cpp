@@ -6,8 +6,6 @@
 
 namespace ser {
 
-const char* dialectName(Dialect d) { return d == Dialect::Ext ? "ext" : "nv"; }
-
 const char* constructName(Construct c) {
   switch (c) {
     case Construct::Trace: return "trace";
@@ -18,15 +16,6 @@ const char* constructName(Construct c) {
     case Construct::TraceSetSbtIndex: return "set_sbt_record_index";
     case Construct::FromQuery: return "record_from_query";
     case Construct::FromQueryHitKind: return "record_from_query_hit_kind";
-  }
-  return "?";
-}
-
-const char* stageName(Stage s) {
-  switch (s) {
-    case Stage::Raygen: return "raygen";
-    case Stage::ClosestHit: return "closest_hit";
-    case Stage::Miss: return "miss";
   }
   return "?";
 }
@@ -238,7 +227,7 @@ std::vector<ProbeKey> allProbeKeys() {
   return keys;
 }
 
-std::vector<ProbeShader> probeShaders(const ProbeKey& key) {
+std::vector<ShaderModule> probeShaders(const ProbeKey& key) {
   std::string construct = constructCode(key.construct), reorder, execute;
   reorderCode(key.reorder, construct, reorder, execute);
   Substitutions common = {{"DIALECT", key.dialect == Dialect::Ext ? "EXT" : "NV"},
@@ -282,6 +271,8 @@ RayProgram probeProgram(const ProbeKey& key) {
 }
 
 }  // namespace
+
+std::vector<ShaderModule> probePipelineModules(const ProbeKey& key) { return probeProgram(key).shaders(); }
 
 ProbeResult runProbe(Session& session, const ProbeKey& key, const Scene& scene, const std::vector<HitInput>& inputs,
                      ProbeHint hint, uint32_t bits) {

@@ -52,7 +52,7 @@ std::string reorderCode(ReorderShape s) {
 
 }  // namespace
 
-ProbeShader reorderShader(const ReorderKey& key) {
+ShaderModule reorderShader(const ReorderKey& key) {
   Substitutions s = {{"DIALECT", key.dialect == Dialect::Ext ? "EXT" : "NV"},
                      {"REORDER", reorderCode(key.shape)},
                      {"WIDE_EXTENSIONS", ""},

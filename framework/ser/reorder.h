@@ -45,7 +45,7 @@ struct ReorderResult {
 };
 
 // The pipeline's shader (for compile-only tests).
-ProbeShader reorderShader(const ReorderKey& key);
+ShaderModule reorderShader(const ReorderKey& key);
 // One dispatch per (key, hint kind, bits), cached in the session.
 ReorderResult runReorder(Session& session, const ReorderKey& key, HintKind hint, uint32_t bits);
 

@@ -46,7 +46,7 @@ RayProgram RowPipeline::program() const {
   return p;
 }
 
-std::vector<ProbeShader> RowPipeline::shaders() const { return program().shaders(); }
+std::vector<ShaderModule> RowPipeline::shaders() const { return program().shaders(); }
 
 uint32_t rowWord(uint32_t primitive, uint32_t j, bool floatLane) {
   const uint32_t w = pcgHash(primitive * 8u + j);

@@ -31,12 +31,12 @@ inline bool rowRayHits(uint32_t ray) { return ray < kRowPrimitives; }
 
 // One pipeline: raygen, one miss, one hit group of closest-hit plus an optional any-hit or intersection.
 struct RowPipeline {
-  ProbeShader raygen, miss, closestHit;
-  std::optional<ProbeShader> anyHit, intersection;
-  std::optional<ProbeShader> secondMiss;  // miss record 1 (groups: raygen 0, misses 1-2, hit 3)
+  ShaderModule raygen, miss, closestHit;
+  std::optional<ShaderModule> anyHit, intersection;
+  std::optional<ShaderModule> secondMiss;  // miss record 1 (groups: raygen 0, misses 1-2, hit 3)
   uint32_t recursionDepth = 1;
   RayProgram program() const;
-  std::vector<ProbeShader> shaders() const;  // every module (for compile-only tests)
+  std::vector<ShaderModule> shaders() const;  // every module (for compile-only tests)
 };
 
 // Runs kRowRays rays through `pipeline` over the row of `geometry`, with `control` in binding 2; returns

@@ -61,7 +61,7 @@ RowPipeline attributePipeline(std::optional<Dialect> d, const AttributeType& t) 
               with({{"DIALECT", d ? dialectMacro(*d) : "CORE"}, {"READ_ATTR", d ? readCode(t, 4) : ""}})};
   p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row.rmiss", {}};
   p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_attributes.rchit", with({{"READ_ATTR", readCode(t, 16)}})};
-  p.intersection = ProbeShader{VK_SHADER_STAGE_INTERSECTION_BIT_KHR, "ser_attributes.rint", with({{"WRITE_ATTR", writeCode(t)}})};
+  p.intersection = ShaderModule{VK_SHADER_STAGE_INTERSECTION_BIT_KHR, "ser_attributes.rint", with({{"WRITE_ATTR", writeCode(t)}})};
   return p;
 }
 
@@ -92,7 +92,7 @@ RowPipeline tracePayloadPipeline(std::optional<Dialect> d) {
     p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_trace_payload_core.rmiss", {}};
     p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_trace_payload_core.rchit", {}};
   }
-  p.anyHit = ProbeShader{VK_SHADER_STAGE_ANY_HIT_BIT_KHR, "ser_trace_payload.rahit", {}};
+  p.anyHit = ShaderModule{VK_SHADER_STAGE_ANY_HIT_BIT_KHR, "ser_trace_payload.rahit", {}};
   return p;
 }
 
@@ -122,7 +122,7 @@ RowPipeline queryProceduralPipeline(QueryProcedural v) {
   p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_query_procedural.rchit", {}};
   // A procedural hit group, as the boxes need; its intersection shader never runs (no pipeline trace).
   const AttributeType& vec4 = attributeTypes()[3];
-  p.intersection = ProbeShader{VK_SHADER_STAGE_INTERSECTION_BIT_KHR, "ser_attributes.rint",
+  p.intersection = ShaderModule{VK_SHADER_STAGE_INTERSECTION_BIT_KHR, "ser_attributes.rint",
                                {{"ATTR_DECL", vec4.decl}, {"ATTR_VAR", vec4.var}, {"WRITE_ATTR", writeCode(vec4)}}};
   return p;
 }
@@ -132,7 +132,7 @@ RowPipeline missSbtIndexPipeline(bool traced) {
   p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_miss_sbt_index.rgen",
               {{"TRACED", traced ? "1" : "0"}, {"FROM", traced ? "traced" : "recorded"}}};
   p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row.rmiss", {}};
-  p.secondMiss = ProbeShader{VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row_miss2.rmiss", {}};
+  p.secondMiss = ShaderModule{VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row_miss2.rmiss", {}};
   p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_row_plain.rchit", {}};
   return p;
 }

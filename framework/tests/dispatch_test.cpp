@@ -37,7 +37,7 @@ RayDispatch smokeDispatch(const Scene& scene) {
   d.program.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "smoke.rgen", {}};
   d.program.miss = {{VK_SHADER_STAGE_MISS_BIT_KHR, "smoke.rmiss", {{"MISS_ID", "0"}}},
                     {VK_SHADER_STAGE_MISS_BIT_KHR, "smoke.rmiss", {{"MISS_ID", "1"}}}};
-  d.program.hitGroups = {HitGroupShaders{Shader{VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "smoke.rchit", {}}}};
+  d.program.hitGroups = {HitGroupShaders{ShaderModule{VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "smoke.rchit", {}}}};
   d.scene = &scene;
   d.buffers = {BufferSpec::input(1, scene.rays), BufferSpec::output(2, 24 * scene.rays.size(), 0xFF)};
   d.sbt = {{0}, {{1}, {2}}, {{3}}, {}};
@@ -91,7 +91,7 @@ TEST_F(DispatchTest, CachedOutputsStillNameTheirModules) {
   session_->takeUsedModules();
   dispatch(*session_, d);  // cached: nothing compiles
   const std::set<std::string> used = session_->takeUsedModules();
-  for (const Shader& s : d.program.shaders()) EXPECT_TRUE(used.count(s.name())) << s.name();
+  for (const ShaderModule& s : d.program.shaders()) EXPECT_TRUE(used.count(s.name())) << s.name();
   EXPECT_EQ(used.size(), 4u);  // smoke.rgen, two smoke.rmiss, smoke.rchit
 }
 

@@ -23,9 +23,9 @@ inline std::string keyName(const testing::TestParamInfo<ser::ProbeKey>& info) {
 
 using StageModule = std::pair<VkShaderStageFlagBits, std::vector<uint32_t>>;
 
-inline std::vector<StageModule> compileShaders(const std::vector<ser::ProbeShader>& shaders) {
+inline std::vector<StageModule> compileShaders(const std::vector<ser::ShaderModule>& shaders) {
   std::vector<StageModule> out;
-  for (const ser::ProbeShader& s : shaders)
+  for (const ser::ShaderModule& s : shaders)
     out.push_back({s.stage, ser::compileGlsl(ser::instantiateFile(s.file, s.subs), s.stage, s.file)});
   return out;
 }

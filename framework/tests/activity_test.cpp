@@ -1,5 +1,6 @@
-// The reorder-activity and benchmark shaders compile and pass spirv-val in both dialects and every mode,
-// whether or not a driver can run them; and the coherence arithmetic, on hand-made records.
+// The reorder-activity and benchmark pipelines: the benchmark's compile and pass spirv-val in both dialects and
+// every mode, whether or not a driver can run them; the plain mode uses no SER; the scene's keys; and the
+// coherence arithmetic, on hand-made records.
 #include <set>
 
 #include <gtest/gtest.h>
@@ -13,20 +14,20 @@ namespace {
 constexpr ActivityMode kAllModes[] = {ActivityMode::Plain, ActivityMode::HitObject, ActivityMode::HitObjectHint,
                                       ActivityMode::HintOnly};
 
-TEST(ActivityCompile, EveryModuleOfEveryModeInBothDialectsCompilesAndValidates) {
+// The recording pipelines are the activity cases' (they declare them: cases/tests/declared_modules_test.cpp);
+// the benchmark (bench/) times them without recording, and its baseline is the plain mode.
+TEST(ActivityCompile, TheNonRecordingPipelinesOfEveryModeInBothDialectsCompileAndValidate) {
   for (Dialect d : {Dialect::Ext, Dialect::Nv})
     for (ActivityMode m : kAllModes)
-      for (bool record : {false, true})
-        for (const ActivityShader& s : activityShaders(d, m, record))
-          EXPECT_NO_THROW(compileGlsl(instantiateFile(s.file, s.subs), s.stage, s.file))
-              << dialectName(d) << " " << activityModeName(m) << (record ? " recording " : " ") << s.file;
+      for (const ShaderModule& s : activityShaders(d, m, false))
+        EXPECT_NO_THROW(s.compile()) << dialectName(d) << " " << activityModeName(m) << " " << s.name();
 }
 
 TEST(ActivityCompile, PlainModeUsesNoSer) {
   // The benchmark's baseline must run where SER is absent: its ray generation declares no SER capability
   // (ShaderInvocationReorderEXT 5388, NV 5383), while the hit-object mode does.
   auto capabilities = [](ActivityMode m) {
-    const ActivityShader s = activityShaders(Dialect::Ext, m, true)[0];
+    const ShaderModule s = activityShaders(Dialect::Ext, m, true)[0];
     const std::vector<uint32_t> spirv = compileGlsl(instantiateFile(s.file, s.subs), s.stage, s.file);
     std::set<uint32_t> caps;
     for (size_t w = 5; w < spirv.size(); w += std::max<uint32_t>(spirv[w] >> 16, 1))
