@@ -16,15 +16,11 @@ target_link_libraries(ser_framework PUBLIC ser_reference ser_shaders Vulkan::Hea
   nlohmann_json::nlohmann_json PkgConfig::XXHASH)
 
 # ser_expected: the expected/ files (reference outcomes and tolerances per library scene), read by the
-# hit-object cases; ser-expected writes and checks them (runner/expected, test expected/up_to_date).
+# hit-object cases; ser-expected (tools/expected) writes and checks them.
 add_library(ser_expected STATIC expected/expected_file.cpp)
 target_link_libraries(ser_expected PUBLIC ser_reference nlohmann_json::nlohmann_json PkgConfig::XXHASH)
 target_compile_definitions(ser_expected PRIVATE SER_SOURCE_EXPECTED_DIR="${PROJECT_SOURCE_DIR}/expected")
 target_link_libraries(ser_framework PUBLIC ser_expected)
-add_executable(ser-expected expected/main.cpp)
-target_link_libraries(ser-expected PRIVATE ser_expected)
-set_target_properties(ser-expected PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-add_test(NAME expected/up_to_date COMMAND ser-expected --check ${PROJECT_SOURCE_DIR}/expected)
 
 # Unit tests live next to what they test.
 file(GLOB SER_REFERENCE_TESTS CONFIGURE_DEPENDS reference/tests/*.cpp scene/tests/*.cpp)
@@ -41,4 +37,3 @@ if(SER_FRAMEWORK_TESTS)
   gtest_discover_tests(framework_tests TEST_PREFIX "framework/" DISCOVERY_MODE PRE_TEST
     PROPERTIES ENVIRONMENT "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json")
 endif()
-add_subdirectory(mutation)

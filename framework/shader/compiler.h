@@ -21,7 +21,7 @@ struct ShaderError : std::runtime_error {
 // `name` identifies the shader in messages. #include "file" resolves against shaders/ (embedded).
 std::vector<uint32_t> compileGlsl(std::string_view source, VkShaderStageFlagBits stage, std::string_view name);
 
-// Mutation testing (framework/mutation/): when set, compileGlsl hands every module it returns to the hook,
+// Mutation testing (tools/mutate/): when set, compileGlsl hands every module it returns to the hook,
 // which may rewrite it (one fault, as a driver bug would behave). The disk cache only ever holds glslang's
 // own output: the hook runs after the cache is read or written. Set it while no compilation runs.
 using SpirvHook = std::function<void(std::string_view name, std::vector<uint32_t>& spirv)>;

@@ -1,4 +1,4 @@
-#include "framework/mutation/mutator.h"
+#include "tools/mutate/mutator.h"
 
 #include <algorithm>
 #include <bit>

@@ -13,8 +13,8 @@
 #include <gtest/gtest.h>
 #include <spirv-tools/libspirv.hpp>
 
-#include "framework/mutation/mutator.h"
-#include "framework/mutation/score.h"
+#include "tools/mutate/mutator.h"
+#include "tools/mutate/score.h"
 #include "framework/vk/shader_program.h"
 #include "framework/ser/activity.h"
 #include "framework/ser/probe.h"

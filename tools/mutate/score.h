@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "framework/core/tier.h"
-#include "framework/mutation/mutator.h"
+#include "tools/mutate/mutator.h"
 
 namespace ser::mutation {
 

@@ -1,5 +1,5 @@
 // The worker pool without a device: jobs that return, crash or hang, several workers, and a stop.
-#include "framework/mutation/pool.h"
+#include "tools/mutate/pool.h"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>

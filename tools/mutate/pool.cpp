@@ -1,4 +1,4 @@
-#include "framework/mutation/pool.h"
+#include "tools/mutate/pool.h"
 
 #include <poll.h>
 #include <sys/wait.h>

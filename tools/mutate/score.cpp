@@ -1,4 +1,4 @@
-#include "framework/mutation/score.h"
+#include "tools/mutate/score.h"
 
 #include <algorithm>
 #include <cmath>

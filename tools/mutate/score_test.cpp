@@ -1,5 +1,5 @@
 // Scores without a device: what counts as killed, survived and equivalent, per tier, and the interval.
-#include "framework/mutation/score.h"
+#include "tools/mutate/score.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "framework/mutation/discovery.h"
+#include "tools/mutate/discovery.h"
 
 #include <memory>
 #include <set>
@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "framework/core/session.h"
-#include "framework/mutation/pool.h"
+#include "tools/mutate/pool.h"
 #include "framework/shader/compiler.h"
 
 namespace ser::mutation {
