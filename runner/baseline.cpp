@@ -1,7 +1,7 @@
 #include "runner/baseline.h"
 
 #include "framework/core/filter.h"
-#include "runner/input_error.h"
+#include "framework/core/input_error.h"
 
 namespace ser {
 

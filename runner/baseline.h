@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "framework/core/input_error.h"
 #include "framework/core/status.h"
-#include "runner/input_error.h"
 #include "runner/record.h"
 
 namespace ser {

@@ -9,8 +9,8 @@
 #include <thread>
 
 #include "framework/core/filter.h"
+#include "framework/core/input_error.h"
 #include "framework/vk/check.h"
-#include "runner/input_error.h"
 
 namespace ser {
 

@@ -8,9 +8,9 @@
 #include <iostream>
 #include <map>
 
+#include "framework/core/input_error.h"
 #include "runner/exit_codes.h"
 #include "runner/gtest_adapter.h"
-#include "runner/input_error.h"
 #include "runner/progress.h"
 #include "runner/results_file.h"
 

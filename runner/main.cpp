@@ -28,6 +28,7 @@
 
 #include "framework/core/case.h"
 #include "framework/core/filter.h"
+#include "framework/core/input_error.h"
 #include "framework/core/tier.h"
 #include "framework/core/session.h"
 #include "framework/vk/instance.h"
@@ -36,7 +37,6 @@
 #include "runner/exit_codes.h"
 #include "runner/gtest_adapter.h"
 #include "runner/html_report.h"
-#include "runner/input_error.h"
 #include "runner/isolated_run.h"
 #include "runner/junit_report.h"
 #include "runner/merge.h"

@@ -5,7 +5,7 @@
 #include <map>
 #include <set>
 
-#include "runner/input_error.h"
+#include "framework/core/input_error.h"
 #include "runner/results_file.h"
 
 namespace ser {

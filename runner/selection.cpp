@@ -6,7 +6,7 @@
 
 #include <xxhash.h>
 
-#include "runner/input_error.h"
+#include "framework/core/input_error.h"
 
 namespace ser {
 

@@ -17,11 +17,12 @@
 #include <string_view>
 #include <vector>
 
+// ser::InputError ("FILE:LINE: what is wrong"), shared with the runner's input files; used header-only
+// here, so ser_expected needs no link to ser_framework.
+#include "framework/core/input_error.h"
 #include "framework/reference/hit_record.h"
 #include "framework/reference/tolerance.h"
 #include "framework/scene/scene.h"
-// ser::InputError ("FILE:LINE: what is wrong"), shared with the runner's other input files; header-only.
-#include "runner/input_error.h"
 
 namespace ser {
 

@@ -1,5 +1,6 @@
-// Errors in the files a run reads (caselists, baselines, results files): the message always starts with
-// "FILE:LINE: " (or "FILE: " when no line is to blame) so that a driver team can go straight to the line.
+// Errors in the files a run reads (caselists, baselines, results files, expected/): the message always
+// starts with "FILE:LINE: " (or "FILE: " when no line is to blame) so that a driver team can go straight to
+// the line.
 #pragma once
 
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "runner/input_error.h"
+#include "framework/core/input_error.h"
 
 #include <cerrno>
 #include <cctype>
