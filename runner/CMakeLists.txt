@@ -3,7 +3,7 @@ find_package(PNG REQUIRED)
 # Everything of the runner but main(), so that its unit tests link the same code.
 add_library(ser_runner STATIC baseline.cpp child.cpp child_protocol.cpp fault_inject.cpp gtest_adapter.cpp
   html_report.cpp isolated_run.cpp junit_report.cpp merge.cpp png_image.cpp progress.cpp
-  record.cpp report.cpp results_file.cpp selection.cpp supervisor.cpp)
+  process_pool.cpp record.cpp report.cpp results_file.cpp selection.cpp stop_signal.cpp supervisor.cpp)
 target_include_directories(ser_runner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ser_runner PUBLIC ser_framework GTest::gtest nlohmann_json::nlohmann_json PNG::PNG)
 

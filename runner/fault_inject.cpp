@@ -1,7 +1,5 @@
 #include "runner/fault_inject.h"
 
-#include "runner/gtest_adapter.h"
-
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +9,8 @@
 #include "framework/core/filter.h"
 #include "framework/core/input_error.h"
 #include "framework/vk/check.h"
+#include "runner/gtest_adapter.h"
+#include "runner/stop_signal.h"
 
 namespace ser {
 

@@ -1,6 +1,5 @@
 #include "runner/gtest_adapter.h"
 
-#include <csignal>
 #include <chrono>
 #include <deque>
 #include <map>
@@ -14,8 +13,6 @@
 namespace ser {
 
 namespace {
-
-volatile std::sig_atomic_t gStopSignal = 0;
 
 // The case's own result, handed from the test body to the listener.
 std::map<std::string, Result>& results() {
@@ -79,15 +76,6 @@ class SinkListener : public testing::EmptyTestEventListener {
 };
 
 }  // namespace
-
-void installStopHandlers() {
-  struct sigaction sa {};
-  sa.sa_handler = [](int sig) { gStopSignal = sig; };
-  sigemptyset(&sa.sa_mask);
-  for (int sig : {SIGTERM, SIGINT}) sigaction(sig, &sa, nullptr);
-}
-
-int stopSignal() { return gStopSignal; }
 
 void runWithGoogleTest(Session& session, const std::vector<const Case*>& cases, CaseSink& sink,
                        const std::vector<FaultRule>& faults, int attempt) {

@@ -9,6 +9,7 @@
 #include "framework/core/case.h"
 #include "runner/fault_inject.h"
 #include "runner/record.h"
+#include "runner/stop_signal.h"
 
 namespace ser {
 
@@ -21,10 +22,9 @@ class CaseSink {
   virtual void finished(const CaseRecord& record) = 0;
 };
 
-// Stopping early (single-process mode): after SIGTERM or SIGINT the case running ends as it will, the
-// cases after it are not run and not reported, and the caller writes the results of those that ended.
-void installStopHandlers();
-int stopSignal();  // the signal that asked to stop, or 0
+// Stopping early (single-process mode): after SIGTERM or SIGINT (stop_signal.h) the case running ends as it
+// will, the cases after it are not run and not reported, and the caller writes the results of those that
+// ended.
 // The message of a case that gave up because the run was asked to stop (fault injection's hang): such a
 // case is not reported either.
 inline constexpr const char* kStoppedMessage = "stopped: the run was asked to stop";

@@ -13,6 +13,7 @@
 #include "runner/gtest_adapter.h"
 #include "runner/progress.h"
 #include "runner/results_file.h"
+#include "runner/stop_signal.h"
 
 namespace ser {
 

@@ -42,6 +42,7 @@
 #include "runner/merge.h"
 #include "runner/report.h"
 #include "runner/selection.h"
+#include "runner/stop_signal.h"
 
 namespace {
 

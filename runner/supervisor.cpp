@@ -1,9 +1,6 @@
 #include "runner/supervisor.h"
 
 #include <fcntl.h>
-#include <poll.h>
-#include <signal.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,11 +10,12 @@
 #include <climits>
 #include <cstring>
 #include <deque>
-#include <list>
+#include <map>
 #include <stdexcept>
 
 #include "runner/child_protocol.h"
 #include "runner/exit_codes.h"
+#include "runner/process_pool.h"
 
 namespace ser {
 
@@ -37,60 +35,34 @@ void appendCapped(std::string& out, const std::string& text) {
 }
 
 struct Child {
-  pid_t pid = -1;
-  int fd = -1;
   std::vector<std::string> batch;
   size_t next = 0;         // the first case of the batch without a record
   size_t ended = 0;        // records this child sent
   bool running = false;    // START sent, END not yet
   bool sawDevice = false;
-  bool timedOut = false;
   bool stoppedAfterFault = false;  // its last record was Crash/Timeout: it exits by design
-  Clock::time_point lastProgress, caseStart;
+  Clock::time_point caseStart = Clock::now();
   MessageReader reader;
   std::string output;  // printed since the last END
 };
 
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-Child spawn(const SupervisorOptions& options, std::vector<std::string> batch, int attempt) {
-  std::vector<std::string> args = options.childCommand;
-  args.push_back("--attempt");
-  args.push_back(std::to_string(attempt));
-  args.insert(args.end(), batch.begin(), batch.end());
+// The child's body: ser-suite --child with the batch, its stdout and stderr the pool's pipe.
+[[noreturn]] void execChild(const std::vector<std::string>& args, int output) {
   std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
-
-  int fds[2];
-  if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
-  const pid_t parent = getpid();
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-  if (pid == 0) {
-    // Its own process group, so that a timeout kills whatever it started too; and it dies with the parent,
-    // so that killing the runner leaves no case running.
-    setpgid(0, 0);
-    prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (getppid() != parent) _exit(127);
-    dup2(fds[1], 1);
-    dup2(fds[1], 2);
-    const int devnull = open("/dev/null", O_RDONLY);
-    if (devnull >= 0) dup2(devnull, 0);
-    // The child runs exactly its batch: GoogleTest's sharding and filter variables would cut it down.
-    for (const char* v : {"GTEST_TOTAL_SHARDS", "GTEST_SHARD_INDEX", "GTEST_FILTER", "GTEST_OUTPUT"}) unsetenv(v);
-    execv(argv[0], argv.data());
-    const std::string msg = std::string("ser-suite: cannot start ") + argv[0] + ": " + std::strerror(errno) + "\n";
-    (void)!write(2, msg.data(), msg.size());
-    _exit(127);
-  }
-  close(fds[1]);
-  Child c;
-  c.pid = pid;
-  c.fd = fds[0];
-  c.batch = std::move(batch);
-  c.lastProgress = c.caseStart = Clock::now();
-  return c;
+  dup2(output, 1);
+  dup2(output, 2);
+  const int devnull = open("/dev/null", O_RDONLY);
+  if (devnull >= 0) dup2(devnull, 0);
+  // The child runs exactly its batch: GoogleTest's sharding and filter variables would cut it down.
+  for (const char* v : {"GTEST_TOTAL_SHARDS", "GTEST_SHARD_INDEX", "GTEST_FILTER", "GTEST_OUTPUT"}) unsetenv(v);
+  execv(argv[0], argv.data());
+  const std::string msg = std::string("ser-suite: cannot start ") + argv[0] + ": " + std::strerror(errno) + "\n";
+  (void)!write(2, msg.data(), msg.size());
+  _exit(127);
 }
 
 std::string describeExit(int status) {
@@ -102,7 +74,8 @@ std::string describeExit(int status) {
 
 class Run {
  public:
-  Run(const SupervisorOptions& o, int attempt, SupervisorEvents& e) : options_(o), attempt_(attempt), events_(e) {}
+  Run(const SupervisorOptions& o, int attempt, SupervisorEvents& e)
+      : options_(o), attempt_(attempt), events_(e), pool_(o.timeoutSeconds) {}
 
   std::optional<SetupFailure> go(const std::vector<std::string>& cases) {
     const size_t jobs = std::max(1u, options_.jobs);
@@ -110,71 +83,46 @@ class Run {
     const size_t size = std::max<size_t>(1, std::min(options_.batchSize, (cases.size() + jobs - 1) / jobs));
     for (size_t i = 0; i < cases.size(); i += size)
       queue_.emplace_back(cases.begin() + i, cases.begin() + std::min(cases.size(), i + size));
-    while (!queue_.empty() || !children_.empty()) {
-      while (children_.size() < jobs && !queue_.empty()) {
-        children_.push_back(spawn(options_, std::move(queue_.front()), attempt_));
+    const ProcessPool::Handlers handlers{
+        [this](ProcessPool::Id id, std::string_view bytes) { output(id, bytes); },
+        [this](ProcessPool::Id id, const ProcessPool::Ended& e) { end(id, e); },
+        [this] { return setupFailure_ || events_.stopRequested(); }};
+    while (!queue_.empty() || pool_.size() > 0) {
+      while (pool_.size() < jobs && !queue_.empty()) {
+        spawn(std::move(queue_.front()));
         queue_.pop_front();
       }
-      wait();
+      pool_.wait(handlers);
       if (setupFailure_ || events_.stopRequested()) break;
+      events_.tick();
     }
-    for (Child& c : children_) {  // only after a setup failure or a stop: stop the others
-      kill(-c.pid, SIGKILL);
-      close(c.fd);
-      waitpid(c.pid, nullptr, 0);
-    }
+    pool_.killAll();  // only after a setup failure or a stop: stop the others
     return setupFailure_;
   }
 
  private:
-  void wait() {
-    std::vector<pollfd> fds;
-    int timeoutMs = 500;
-    for (const Child& c : children_) {
-      fds.push_back({c.fd, POLLIN, 0});
-      // Clamped in double before the cast: a huge timeout must not overflow int (a negative or zero poll
-      // timeout would spin a core).
-      const double leftMs = (options_.timeoutSeconds - secondsSince(c.lastProgress)) * 1000 + 1;
-      if (!c.timedOut) timeoutMs = std::min(timeoutMs, static_cast<int>(std::clamp(leftMs, 0.0, 500.0)));
-    }
-    if (poll(fds.data(), fds.size(), timeoutMs) < 0 && errno != EINTR)
-      throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
-    size_t i = 0;
-    for (auto it = children_.begin(); it != children_.end(); ++i) {
-      Child& c = *it;
-      bool eof = false;
-      if (fds[i].revents & (POLLIN | POLLHUP | POLLERR)) {
-        char buf[65536];
-        const ssize_t n = read(c.fd, buf, sizeof buf);
-        if (n > 0) c.reader.feed(std::string_view(buf, static_cast<size_t>(n)));
-        else if (n == 0 || errno != EINTR) eof = true;
-        if (eof) c.reader.finish();
-        handleEvents(c);
-        if (events_.stopRequested()) return;
-      }
-      if (!eof && !c.timedOut && secondsSince(c.lastProgress) > options_.timeoutSeconds) {
-        c.timedOut = true;  // its pipe closes once it is dead, and the loop ends it then
-        kill(-c.pid, SIGKILL);
-        kill(c.pid, SIGKILL);
-      }
-      if (eof) {
-        end(c);
-        it = children_.erase(it);
-        if (setupFailure_) return;
-      } else {
-        ++it;
-      }
-    }
-    events_.tick();
+  void spawn(std::vector<std::string> batch) {
+    std::vector<std::string> args = options_.childCommand;
+    args.push_back("--attempt");
+    args.push_back(std::to_string(attempt_));
+    args.insert(args.end(), batch.begin(), batch.end());
+    const ProcessPool::Id id = pool_.start([&args](int, int output) { execChild(args, output); });
+    children_[id].batch = std::move(batch);
   }
 
-  void handleEvents(Child& c) {
+  void output(ProcessPool::Id id, std::string_view bytes) {
+    Child& c = children_.at(id);
+    c.reader.feed(bytes);
+    handleEvents(id, c);
+  }
+
+  void handleEvents(ProcessPool::Id id, Child& c) {
     for (auto& e : c.reader.take()) {
       if (!e.message) {
         appendCapped(c.output, e.payload);
         continue;
       }
-      c.lastProgress = Clock::now();
+      pool_.progress(id);
       if (e.type == "DEVICE") {
         c.sawDevice = deviceSeen_ = true;
         try {
@@ -184,7 +132,7 @@ class Run {
         }
       } else if (e.type == "START") {
         c.running = true;
-        c.caseStart = c.lastProgress;
+        c.caseStart = Clock::now();
       } else if (e.type == "END" && c.next < c.batch.size()) {
         CaseRecord r;
         try {
@@ -204,19 +152,20 @@ class Run {
     }
   }
 
-  // The child's output is closed: it is gone, or going. Records what it left unfinished.
-  void end(Child& c) {
-    close(c.fd);
-    int status = 0;
-    while (waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
-    }
+  // The child is gone: records what it left unfinished.
+  void end(ProcessPool::Id id, const ProcessPool::Ended& ended) {
+    Child c = std::move(children_.at(id));
+    children_.erase(id);
+    c.reader.finish();
+    handleEvents(id, c);
+    const int status = ended.status;
     if (!c.sawDevice && !deviceSeen_) {
       // No child of this run has opened the device yet, and this one ended first: a device or setup
       // error (no such device, a bad --device, the driver crashing or hanging in device creation). Every
       // other child would end the same way; blaming cases for it would take the whole run.
       const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-      std::string what = c.timedOut ? "made no progress within " + formatSeconds(options_.timeoutSeconds) + " and was killed"
-                                    : describeExit(status).substr(std::string("the process ").size());
+      std::string what = ended.timedOut ? "made no progress within " + formatSeconds(options_.timeoutSeconds) + " and was killed"
+                                        : describeExit(status).substr(std::string("the process ").size());
       setupFailure_ = SetupFailure{code == kExitBadInput ? kExitBadInput : kExitNoDevice,
                                    c.output + (code == kExitNoDevice || code == kExitBadInput
                                                    ? ""
@@ -227,14 +176,14 @@ class Run {
     if (c.next >= c.batch.size()) return;
     // Blame the case that was running; and when the child ended without finishing any case (it died
     // while starting, say), blame the next one too, so that a run always moves on.
-    if (c.running || c.timedOut || (c.ended == 0 && !c.stoppedAfterFault)) {
+    if (c.running || ended.timedOut || (c.ended == 0 && !c.stoppedAfterFault)) {
       CaseRecord r;
       r.name = c.batch[c.next];
       r.seconds = secondsSince(c.caseStart);
       const std::string when = c.running ? "" : " before the case started";
-      r.result = c.timedOut ? Result{Status::Timeout, "no progress within " + formatSeconds(options_.timeoutSeconds) +
-                                                          when + ": the process was killed"}
-                            : Result{Status::Crash, describeExit(status) + when};
+      r.result = ended.timedOut ? Result{Status::Timeout, "no progress within " + formatSeconds(options_.timeoutSeconds) +
+                                                              when + ": the process was killed"}
+                                : Result{Status::Crash, describeExit(status) + when};
       r.output = c.output;
       ++c.next;
       events_.finished(std::move(r));
@@ -251,8 +200,9 @@ class Run {
   const SupervisorOptions& options_;
   int attempt_;
   SupervisorEvents& events_;
+  ProcessPool pool_;
+  std::map<ProcessPool::Id, Child> children_;
   std::deque<std::vector<std::string>> queue_;
-  std::list<Child> children_;
   std::optional<SetupFailure> setupFailure_;
   bool deviceSeen_ = attempt_ > 0;  // a retry: the device answered the first attempt
 };

@@ -1,15 +1,17 @@
 # ser-mutate: mutation testing of the suite (main.cpp). The mutator is a library so its unit tests link it.
-add_library(ser_mutation STATIC mutator.cpp pool.cpp score.cpp discovery.cpp)
+add_library(ser_mutation STATIC mutator.cpp workers.cpp score.cpp discovery.cpp)
 target_include_directories(ser_mutation PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ser_mutation PUBLIC ser_framework)  # glslang (spirv.hpp11), SPIRV-Tools (spvBinaryParse)
+# ser_framework: glslang (spirv.hpp11), SPIRV-Tools (spvBinaryParse); ser_runner: the process pool, the case
+# selection, the exit codes and the stop signal, shared with ser-suite.
+target_link_libraries(ser_mutation PUBLIC ser_framework ser_runner)
 
 add_executable(ser-mutate main.cpp)
 # Cases register themselves from static initializers: link their objects whole (as ser-suite does).
 target_link_libraries(ser-mutate PRIVATE ser_mutation ser_cases ser_framework CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(ser-mutate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-# The operators on real modules of the suite, and the worker pool (no device needed).
-add_executable(mutation_tests mutator_test.cpp pool_test.cpp score_test.cpp)
+# The operators on real modules of the suite, and the workers (no device needed).
+add_executable(mutation_tests mutator_test.cpp workers_test.cpp score_test.cpp)
 target_link_libraries(mutation_tests PRIVATE ser_mutation ser_framework GTest::gtest_main)
 target_compile_definitions(mutation_tests PRIVATE SER_NV_EQUIVALENTS="${CMAKE_CURRENT_SOURCE_DIR}/nv_equivalents.txt")
 gtest_discover_tests(mutation_tests TEST_PREFIX "mutation/" DISCOVERY_MODE PRE_TEST)

@@ -8,8 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include "framework/core/session.h"
-#include "tools/mutate/pool.h"
+#include "tools/mutate/workers.h"
 #include "framework/shader/compiler.h"
+#include "runner/stop_signal.h"
 
 namespace ser::mutation {
 
@@ -20,13 +21,13 @@ ValidationMode validationMode(const std::string& v) {
 // A job is "BEGIN END" (a slice of `selected`); a worker answers per case "case INDEX\tSTATUS\tMODULE..."
 // and "module {json}" for each module it has not sent yet.
 Discovery discover(const std::vector<const Case*>& selected, unsigned jobs, unsigned timeout,
-                   const std::string& validation, const std::string& device, const volatile std::sig_atomic_t& stop) {
+                   const std::string& validation, const std::string& device, const std::function<bool()>& stop) {
   const size_t slices = jobs <= 1 ? 1 : std::min<size_t>(selected.size(), jobs * 4);
   size_t handed = 0;
   std::map<size_t, std::pair<std::string, std::vector<std::string>>> results;  // index -> status, modules
   std::map<std::string, std::vector<uint32_t>> modules;
-  runPool(
-      {jobs, timeout},
+  runWorkers(
+      {jobs, static_cast<double>(timeout)},
       [&]() -> JobRunner {
         auto vk = std::make_shared<WorkerVulkan>(validation, device);
         auto sent = std::make_shared<std::set<std::string>>();
@@ -76,7 +77,7 @@ Discovery discover(const std::vector<const Case*>& selected, unsigned jobs, unsi
                                    std::to_string(*end.death) + "): no mutant can be scored against it");
       },
       stop);
-  if (stop) throw std::runtime_error("stopped by signal " + std::to_string(stop) + " during discovery");
+  if (stop()) throw std::runtime_error("stopped by signal " + std::to_string(stopSignal()) + " during discovery");
   Discovery d;
   for (const auto& [index, result] : results) {
     const auto& [status, used] = result;

@@ -2,7 +2,7 @@
 // recording which cases pass, which modules each uses (Session::takeUsedModules) and every module's SPIR-V.
 #pragma once
 
-#include <csignal>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -32,8 +32,8 @@ struct Discovery {
 };
 
 // Runs `selected` in `jobs` workers (slices of the list). Throws when a case ends its worker (the unmutated
-// run must not crash) or when `stop` is set before the end.
+// run must not crash) or when `stop` says so before the end.
 Discovery discover(const std::vector<const Case*>& selected, unsigned jobs, unsigned timeout,
-                   const std::string& validation, const std::string& device, const volatile std::sig_atomic_t& stop);
+                   const std::string& validation, const std::string& device, const std::function<bool()>& stop);
 
 }  // namespace ser::mutation

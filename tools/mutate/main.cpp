@@ -14,7 +14,7 @@
 //   3. Each mutant: a new Session (so shared pipelines are rebuilt with the mutated module) and the cases of
 //      its module, smallest tier first and, within a tier, those that killed earlier mutants first, until
 //      one kills it.
-// Discovery slices and mutants are jobs of a pool of forked workers (pool.h, --jobs): a mutant that crashes
+// Discovery slices and mutants are jobs of forked workers (workers.h, --jobs): a mutant that crashes
 // the driver (an index swapped into a buffer address) or hangs it is killed by the case that was running
 // (Crash, or Timeout after --timeout s), and only its worker is replaced. With several workers a Timeout
 // is checked again with the mutant alone on the device, so that a neighbour's load cannot cause it.
@@ -42,10 +42,11 @@
 #include "framework/core/tier.h"
 #include "tools/mutate/discovery.h"
 #include "tools/mutate/mutator.h"
-#include "tools/mutate/pool.h"
+#include "tools/mutate/workers.h"
 #include "tools/mutate/score.h"
 #include "framework/shader/compiler.h"
 #include "framework/vk/instance.h"
+#include "runner/stop_signal.h"
 
 namespace {
 
@@ -66,7 +67,7 @@ const std::map<std::string, TierPreset> kTiers = {
     {"full", {"*", "*"}},
 };
 
-volatile std::sig_atomic_t gStopSignal = 0;
+bool stopping() { return ser::stopSignal() != 0; }
 
 std::string firstLine(const std::string& s) { return s.substr(0, s.find('\n')); }
 
@@ -154,7 +155,8 @@ int main(int argc, char** argv) {
   app.add_flag("--expect-all-killed", expectKilled,
                "exit 1 unless every mutant ran and is killed or listed in --equivalent (and every listed one survives)");
   app.add_flag("--keep-going", keepGoing, "run every case of the module against every mutant (default: stop at the first kill)");
-  app.add_option("--timeout", timeout, "seconds a mutant may run before it counts as killed (Timeout; default 60)");
+  app.add_option("--timeout", timeout, "seconds a mutant may run before it counts as killed (Timeout; default 60)")
+      ->check(CLI::Range(1u, 86400u));
   app.add_option("--jobs", jobs, "worker processes running mutants at once (default 1)")->check(CLI::Range(1u, 64u));
   app.add_option("--seed", seed, "the seed of the mutants' random order (default 1)");
   app.add_option("--max-mutants", maxMutants, "score a random sample of N mutants (default: all)");
@@ -185,18 +187,15 @@ int main(int argc, char** argv) {
   }
   // SIGTERM or SIGINT (a job's time limit): the mutants running end, no other starts, and the scores of
   // those that ran are printed and written.
-  struct sigaction stop {};
-  stop.sa_handler = [](int sig) { gStopSignal = sig; };
-  sigemptyset(&stop.sa_mask);
-  for (int sig : {SIGTERM, SIGINT}) sigaction(sig, &stop, nullptr);
+  ser::installStopHandlers();
 
   try {
     const Equivalents equivalent = equivalentFile.empty() ? Equivalents() : Equivalents(equivalentFile);
     if (!rescoreFiles.empty()) return rescore(rescoreFiles, equivalent, json);
     // The device, from one worker: no device is exit 3 before anything else runs.
     std::string deviceName, noDevice;
-    runPool(
-        {1, timeout},
+    runWorkers(
+        {1, static_cast<double>(timeout)},
         [&]() -> JobRunner {
           std::shared_ptr<WorkerVulkan> vk;
           std::string missing;
@@ -214,14 +213,14 @@ int main(int argc, char** argv) {
           const std::string line = firstLine(e.output);
           (line.rfind("device ", 0) == 0 ? deviceName : noDevice) = line.substr(line.find(' ') + 1);
         },
-        gStopSignal);
+        stopping);
     if (deviceName.empty()) throw ser::NoDeviceError(noDevice);
 
     // 1. Discovery.
     std::vector<const ser::Case*> selected;
     for (const ser::Case& c : ser::allCases())
       if (caseFilter.matches(c.name) && ser::inTier(c.name, caseTier)) selected.push_back(&c);
-    const Discovery d = discover(selected, jobs, timeout, validation, device, gStopSignal);
+    const Discovery d = discover(selected, jobs, timeout, validation, device, stopping);
     std::cout << "ser-mutate on " << deviceName << ", tier " << tier << ", cases '" << filter << "', modules '"
               << modules << "', " << jobs << " worker(s)\n";
     for (const std::string& c : d.leftOut) std::cout << "  left out: " << c << "\n";
@@ -332,9 +331,7 @@ int main(int argc, char** argv) {
       }
       if (e.death && m.killer.empty()) {
         m.killer = running.empty() ? "(before any case)" : running;
-        m.message = WIFSIGNALED(*e.death) && WTERMSIG(*e.death) == SIGALRM
-                        ? "Timeout"
-                        : "Crash: wait status " + std::to_string(*e.death);
+        m.message = e.timedOut ? "Timeout" : "Crash: wait status " + std::to_string(*e.death);
       }
       if (!m.killer.empty() && !keepGoing && m.killer.front() != '(') {  // killers first for the next mutants
         const auto it = std::find_if(order.begin(), order.end(), [&](size_t c) { return d.cases[c]->name == m.killer; });
@@ -348,8 +345,8 @@ int main(int argc, char** argv) {
       std::cout.flush();
     };
     bool stoppedEarly = false;  // by --max-mutants or --seconds: a sample
-    runPool(
-        {jobs, timeout}, makeRunner,
+    runWorkers(
+        {jobs, static_cast<double>(timeout)}, makeRunner,
         [&]() -> std::optional<std::string> {
           if ((maxMutants && mutants.size() >= maxMutants) || (seconds && elapsed() >= seconds)) {
             stoppedEarly = examined < pool.size();
@@ -358,25 +355,25 @@ int main(int argc, char** argv) {
           if (!nextValid()) return std::nullopt;
           return jobFor(mutants.size() - 1);
         },
-        [&](const JobEnd& e) { record(e, false); }, gStopSignal);
+        [&](const JobEnd& e) { record(e, false); }, stopping);
     // With several workers, a Timeout may be a neighbour's doing: each is run again alone.
     std::vector<size_t> recheck;
     for (size_t i = 0; i < mutants.size(); ++i)
       if (jobs > 1 && mutants[i].outcome == "killed" && mutants[i].message.rfind("Timeout", 0) == 0)
         recheck.push_back(i);
-    if (!recheck.empty() && !gStopSignal) {
+    if (!recheck.empty() && !ser::stopSignal()) {
       std::cout << recheck.size() << " Timeout kill(s) with " << jobs << " workers: each runs again alone\n";
       size_t next = 0;
-      runPool(
-          {1, timeout}, makeRunner,
+      runWorkers(
+          {1, static_cast<double>(timeout)}, makeRunner,
           [&]() -> std::optional<std::string> {
             if (next == recheck.size()) return std::nullopt;
             return jobFor(recheck[next++]);
           },
-          [&](const JobEnd& e) { record(e, true); }, gStopSignal);
+          [&](const JobEnd& e) { record(e, true); }, stopping);
     }
     // A part (--from) or a stopped run is a sample; parts together may be complete (--rescore).
-    const bool sampled = from > 0 || stoppedEarly || (gStopSignal && examined < pool.size());
+    const bool sampled = from > 0 || stoppedEarly || (ser::stopSignal() && examined < pool.size());
 
     // Scores.
     const Scores scores = score(mutants, equivalent, caseTier);
@@ -392,8 +389,8 @@ int main(int argc, char** argv) {
                     scores.total.percent(), ci.low, ci.high);
       std::cout << line;
     }
-    if (gStopSignal)
-      std::cout << "stopped by signal " << gStopSignal << ": " << pool.size() - examined << " of the " << pool.size()
+    if (ser::stopSignal())
+      std::cout << "stopped by signal " << ser::stopSignal() << ": " << pool.size() - examined << " of the " << pool.size()
                 << " candidate sites not examined (the scores above are of the " << mutants.size() << " mutants that ran)\n";
     std::cout << mutants.size() << " mutants, " << d.cases.size() << " cases, " << invalid << " invalid, "
               << static_cast<int>(elapsed() + 0.5) << " s\n";
@@ -423,7 +420,7 @@ int main(int argc, char** argv) {
         return 5;
       }
     }
-    if (gStopSignal) return 128 + gStopSignal;
+    if (ser::stopSignal()) return 128 + ser::stopSignal();
     const bool ok = scores.complete && scores.explained && scores.findings.empty() && !sampled;
     return expectKilled && !ok ? 1 : 0;
   } catch (const ser::NoDeviceError& e) {
@@ -431,6 +428,6 @@ int main(int argc, char** argv) {
     return 3;
   } catch (const std::exception& e) {
     std::cerr << "ser-mutate: error: " << e.what() << "\n";
-    return gStopSignal ? 128 + gStopSignal : 5;
+    return ser::stopSignal() ? 128 + ser::stopSignal() : 5;
   }
 }
