@@ -27,7 +27,6 @@
 #include <gtest/gtest.h>
 
 #include "framework/core/case.h"
-#include "framework/core/filter.h"
 #include "framework/core/input_error.h"
 #include "framework/core/tier.h"
 #include "framework/core/session.h"
@@ -290,40 +289,15 @@ int main(int argc, char** argv) {
       return finish(*report, baseline, baselineGiven, true, outputs, ser::kExitIncomplete);
     }
 
-    // Selection: --tier and --filter, then the caselists (their union), the skips, the shard.
-    std::vector<std::string> listed;
-    for (const auto& path : caselists) {
-      auto names = ser::loadCaselist(path, ser::allCases());
-      listed.insert(listed.end(), names.begin(), names.end());
-    }
-    std::sort(listed.begin(), listed.end());
-    const ser::CaseFilter caseFilter(filter);
-    // --gtest_filter selects too, in every mode (GoogleTest's own run applies it again, to the same effect).
-    const std::string gtestFilter = testing::GTEST_FLAG(filter);
-    const ser::CaseFilter gtestCaseFilter(gtestFilter.empty() ? "*" : gtestFilter);
-    // A caselist names its cases exactly: the tier only narrows it when asked for.
-    const bool tierGiven = app.count("--tier") > 0;
-    const std::optional<ser::Tier> theTier = !caselists.empty() && !tierGiven ? ser::Tier::Full : *ser::parseTier(tier);
-    const std::optional<ser::Shard> theShard = shard.empty() ? std::nullopt : std::optional(ser::parseShard(shard));
-    std::vector<const ser::Case*> selected;
-    std::vector<std::string> whole;  // the selection before --shard
-    for (const ser::Case& c : ser::allCases())
-      if (ser::inTier(c.name, *theTier) && caseFilter.matches(c.name) && gtestCaseFilter.matches(c.name) &&
-          (caselists.empty() || std::binary_search(listed.begin(), listed.end(), c.name)) && !baseline.skipped(c.name)) {
-        whole.push_back(c.name);
-        if (!theShard || ser::inShard(c.name, *theShard)) selected.push_back(&c);
-      }
+    // Selection: --tier and --filter (--gtest_filter selects too, in every mode: GoogleTest's own run applies
+    // it again, to the same effect), then the caselists (their union), the skips, the shard.
+    const ser::SelectionFlags selectionFlags{filter, testing::GTEST_FLAG(filter), caselists, tier,
+                                             app.count("--tier") > 0, shard, skips};
+    const ser::Selection selection = ser::selectCases(selectionFlags, baseline, ser::allCases());
+    const std::vector<const ser::Case*>& selected = selection.cases;
     if (selected.empty()) {
-      // Only the flags that were given narrowed it.
-      std::vector<std::string> also;
-      if (!caselists.empty()) also.push_back("--caselist");
-      if (!skips.empty()) also.push_back("--skips");
-      if (!shard.empty()) also.push_back("--shard " + shard);
-      if (gtestFilter != "*" && !gtestFilter.empty()) also.push_back("--gtest_filter '" + gtestFilter + "'");
-      std::string with;
-      for (size_t i = 0; i < also.size(); ++i) with += (i == 0 ? " with " : i + 1 == also.size() ? " and " : ", ") + also[i];
-      std::cerr << "ser-suite: no case matches --filter '" << filter << "' in tier " << ser::tierName(*theTier) << with
-                << " (" << ser::allCases().size() << " cases exist; try --list)\n";
+      std::cerr << "ser-suite: " << ser::noMatchMessage(selectionFlags, selection.tier) << " ("
+                << ser::allCases().size() << " cases exist; try --list)\n";
       return ser::kExitNoMatch;
     }
     if (list) {
@@ -332,7 +306,7 @@ int main(int argc, char** argv) {
     }
 
     const auto printTier = [&] {
-      std::cout << "tier " << ser::tierName(*theTier) << ": " << selected.size() << " of " << ser::allCases().size()
+      std::cout << "tier " << ser::tierName(selection.tier) << ": " << selected.size() << " of " << ser::allCases().size()
                 << " cases selected\n";
     };
     if (!openOutputs()) return ser::kExitBadInput;
@@ -343,7 +317,7 @@ int main(int argc, char** argv) {
       o.settings = {device, validation, serEmulation, app.count("--device") > 0, app.count("--validation") > 0,
                     app.count("--ser-emulation") > 0};
       o.shard = shard;
-      o.whole = whole;
+      o.whole = selection.whole;
       o.supervisor.jobs = jobs;
       o.supervisor.batchSize = batchSize;
       o.supervisor.timeoutSeconds = timeout;

@@ -6,6 +6,7 @@
 
 #include <xxhash.h>
 
+#include "framework/core/filter.h"
 #include "framework/core/input_error.h"
 
 namespace ser {
@@ -52,6 +53,39 @@ std::vector<std::string> loadCaselist(const std::string& path, const std::vector
     names.push_back(line.text);
   }
   return names;
+}
+
+Selection selectCases(const SelectionFlags& flags, const Baseline& baseline, const std::vector<Case>& all) {
+  std::vector<std::string> listed;
+  for (const auto& path : flags.caselists) {
+    auto names = loadCaselist(path, all);
+    listed.insert(listed.end(), names.begin(), names.end());
+  }
+  std::sort(listed.begin(), listed.end());
+  const CaseFilter filter(flags.filter);
+  const CaseFilter gtestFilter(flags.gtestFilter.empty() ? "*" : flags.gtestFilter);
+  Selection s;
+  s.tier = !flags.caselists.empty() && !flags.tierGiven ? Tier::Full : parseTier(flags.tier).value();
+  const std::optional<Shard> shard = flags.shard.empty() ? std::nullopt : std::optional(parseShard(flags.shard));
+  for (const Case& c : all)
+    if (inTier(c.name, s.tier) && filter.matches(c.name) && gtestFilter.matches(c.name) &&
+        (flags.caselists.empty() || std::binary_search(listed.begin(), listed.end(), c.name)) &&
+        !baseline.skipped(c.name)) {
+      s.whole.push_back(c.name);
+      if (!shard || inShard(c.name, *shard)) s.cases.push_back(&c);
+    }
+  return s;
+}
+
+std::string noMatchMessage(const SelectionFlags& flags, Tier tier) {
+  std::vector<std::string> also;
+  if (!flags.caselists.empty()) also.push_back("--caselist");
+  if (!flags.skips.empty()) also.push_back("--skips");
+  if (!flags.shard.empty()) also.push_back("--shard " + flags.shard);
+  if (flags.gtestFilter != "*" && !flags.gtestFilter.empty()) also.push_back("--gtest_filter '" + flags.gtestFilter + "'");
+  std::string with;
+  for (size_t i = 0; i < also.size(); ++i) with += (i == 0 ? " with " : i + 1 == also.size() ? " and " : ", ") + also[i];
+  return "no case matches --filter '" + flags.filter + "' in tier " + tierName(tier) + with;
 }
 
 }  // namespace ser
