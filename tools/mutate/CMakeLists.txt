@@ -1,13 +1,15 @@
-# ser-mutate: mutation testing of the suite (main.cpp). The mutator is a library so its unit tests link it.
-add_library(ser_mutation STATIC mutator.cpp workers.cpp score.cpp discovery.cpp)
+# ser-mutate: mutation testing of the suite (main.cpp). All but main() is a library, so that its unit tests
+# link the same code.
+add_library(ser_mutation STATIC candidates.cpp discovery.cpp mutant_job.cpp mutator.cpp options.cpp report.cpp
+  rescore.cpp run.cpp score.cpp workers.cpp)
 target_include_directories(ser_mutation PUBLIC ${PROJECT_SOURCE_DIR})
 # ser_framework: glslang (spirv.hpp11), SPIRV-Tools (spvBinaryParse); ser_runner: the process pool, the case
 # selection, the exit codes and the stop signal, shared with ser-suite.
-target_link_libraries(ser_mutation PUBLIC ser_framework ser_runner)
+target_link_libraries(ser_mutation PUBLIC ser_framework ser_runner CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(ser-mutate main.cpp)
 # Cases register themselves from static initializers: link their objects whole (as ser-suite does).
-target_link_libraries(ser-mutate PRIVATE ser_mutation ser_cases ser_framework CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(ser-mutate PRIVATE ser_mutation ser_cases)
 set_target_properties(ser-mutate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 # The operators on real modules of the suite, and the workers (no device needed).
@@ -23,6 +25,11 @@ add_test(NAME mutation/scene_capture_smoke
   COMMAND ser-mutate --tier smoke --operators "builtin.*,float.ulp:*" --expect-all-killed
     --equivalent ${CMAKE_CURRENT_SOURCE_DIR}/smoke_survivors.txt --json ${PROJECT_BINARY_DIR}/mutation-smoke.json)
 set_tests_properties(mutation/scene_capture_smoke PROPERTIES TIMEOUT 300
+  ENVIRONMENT "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json")
+
+# The case selection and the exit statuses, shared with ser-suite.
+add_test(NAME mutation/selection COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/selection_test.sh $<TARGET_FILE:ser-mutate>)
+set_tests_properties(mutation/selection PROPERTIES TIMEOUT 120
   ENVIRONMENT "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json")
 
 # Stopped by SIGTERM, ser-mutate still prints and writes the scores of the mutants that ran.

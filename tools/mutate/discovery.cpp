@@ -8,20 +8,52 @@
 #include <nlohmann/json.hpp>
 
 #include "framework/core/session.h"
-#include "tools/mutate/workers.h"
 #include "framework/shader/compiler.h"
 #include "runner/stop_signal.h"
+#include "tools/mutate/workers.h"
 
 namespace ser::mutation {
+
+namespace {
+
+bool stopping() { return stopSignal() != 0; }
+
+}  // namespace
 
 ValidationMode validationMode(const std::string& v) {
   return v == "on" ? ValidationMode::Required : v == "off" ? ValidationMode::Off : ValidationMode::Auto;
 }
 
+std::string deviceName(const std::string& validation, const std::string& device, unsigned timeout) {
+  std::string name, missing;
+  runWorkers(
+      {1, static_cast<double>(timeout)},
+      [&]() -> JobRunner {
+        std::shared_ptr<WorkerVulkan> vk;
+        std::string why;
+        try {
+          vk = std::make_shared<WorkerVulkan>(validation, device);
+        } catch (const NoDeviceError& e) {
+          why = e.what();
+        }
+        return [vk, why](const std::string&, std::ostream& out) {
+          out << (vk ? "device " + vk->info.name : "none " + why) << std::endl;
+        };
+      },
+      [n = 0]() mutable -> std::optional<std::string> { return n++ ? std::nullopt : std::optional<std::string>("name"); },
+      [&](const JobEnd& e) {
+        const std::string line = e.output.substr(0, e.output.find('\n'));
+        (line.rfind("device ", 0) == 0 ? name : missing) = line.substr(line.find(' ') + 1);
+      },
+      stopping);
+  if (name.empty()) throw NoDeviceError(missing);
+  return name;
+}
+
 // A job is "BEGIN END" (a slice of `selected`); a worker answers per case "case INDEX\tSTATUS\tMODULE..."
 // and "module {json}" for each module it has not sent yet.
 Discovery discover(const std::vector<const Case*>& selected, unsigned jobs, unsigned timeout,
-                   const std::string& validation, const std::string& device, const std::function<bool()>& stop) {
+                   const std::string& validation, const std::string& device) {
   const size_t slices = jobs <= 1 ? 1 : std::min<size_t>(selected.size(), jobs * 4);
   size_t handed = 0;
   std::map<size_t, std::pair<std::string, std::vector<std::string>>> results;  // index -> status, modules
@@ -76,8 +108,8 @@ Discovery discover(const std::vector<const Case*>& selected, unsigned jobs, unsi
           throw std::runtime_error("the unmutated run died in " + running + " (wait status " +
                                    std::to_string(*end.death) + "): no mutant can be scored against it");
       },
-      stop);
-  if (stop()) throw std::runtime_error("stopped by signal " + std::to_string(stopSignal()) + " during discovery");
+      stopping);
+  if (stopping()) throw std::runtime_error("stopped by signal " + std::to_string(stopSignal()) + " during discovery");
   Discovery d;
   for (const auto& [index, result] : results) {
     const auto& [status, used] = result;

@@ -1,8 +1,8 @@
-// ser-mutate's workers' Vulkan, and discovery: the selected cases run once unmutated, in the worker pool,
-// recording which cases pass, which modules each uses (Session::takeUsedModules) and every module's SPIR-V.
+// ser-mutate's workers' Vulkan, the device they see, and discovery: the selected cases run once unmutated,
+// in the workers, recording which cases pass, which modules each uses (Session::takeUsedModules, also
+// behind a shared pipeline or dispatch an earlier case of its slice made) and every module's SPIR-V.
 #pragma once
 
-#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -23,6 +23,10 @@ struct WorkerVulkan {
       : instance(validationMode(validation)), info(instance.select(device)) {}
 };
 
+// The name of the device a worker selects, from one worker (the parent makes no Vulkan instance). Throws
+// NoDeviceError when there is none.
+std::string deviceName(const std::string& validation, const std::string& device, unsigned timeout);
+
 // What discovery found: the cases that pass unmutated, the modules each uses, every module's SPIR-V.
 struct Discovery {
   std::vector<const Case*> cases;                          // passing, in run order
@@ -32,8 +36,8 @@ struct Discovery {
 };
 
 // Runs `selected` in `jobs` workers (slices of the list). Throws when a case ends its worker (the unmutated
-// run must not crash) or when `stop` says so before the end.
+// run must not crash) or when a SIGTERM or SIGINT (runner/stop_signal.h) stops it before the end.
 Discovery discover(const std::vector<const Case*>& selected, unsigned jobs, unsigned timeout,
-                   const std::string& validation, const std::string& device, const std::function<bool()>& stop);
+                   const std::string& validation, const std::string& device);
 
 }  // namespace ser::mutation
