@@ -3,20 +3,9 @@
 # reports (JUnit, HTML), the live progress line, and exact "FILE:LINE: message" errors for bad input.
 set -u
 suite=$1
-fails=0
+source "$(dirname "$0")/lib/checks.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-ok() { echo "ok   $1"; }
-bad() { echo "FAIL $1"; fails=$((fails + 1)); }
-expect() {  # expect NAME WANTED_STATUS PATTERN CMD...: runs CMD, checks its exit status and output
-  local name=$1 want=$2 pattern=$3; shift 3
-  local out rc
-  out=$("$@" 2>&1); rc=$?
-  if [ "$rc" != "$want" ]; then bad "$name: exit $rc, wanted $want"; echo "$out" | tail -20; return; fi
-  if ! grep -qE -- "$pattern" <<<"$out"; then bad "$name: output lacks /$pattern/"; echo "$out" | tail -20; return; fi
-  ok "$name"
-}
-names() { grep -oE '"name": ?"[a-z0-9_.]+"' "$1" | sed -E 's/.*"([a-z0-9_.]+)"$/\1/' | sort; }
 
 filter='core.smoke.*:ser.ext.query.*:ser.nv.query.*:ser.query.*'
 A=ser.ext.query.extension.spec_version        # fails every time
@@ -117,4 +106,4 @@ expect "SER_FAULT_INJECT: a bad rule" 2 "^ser-suite: SER_FAULT_INJECT: 'x=explod
   env SER_FAULT_INJECT=x=explode "$suite" --list
 expect "--measure needs the single-process mode" 2 "--measure: works only in the single-process mode" "$suite" --measure --isolate
 
-[ "$fails" = 0 ] || { echo "$fails check(s) failed"; exit 1; }
+finish

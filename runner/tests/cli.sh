@@ -2,15 +2,7 @@
 # The command line's contract: exit statuses and messages for good and bad input (README.md, "Exit status").
 set -u
 suite=$1
-fails=0
-expect() {  # expect NAME WANTED_STATUS PATTERN CMD...: runs CMD, checks its exit status and output
-  local name=$1 want=$2 pattern=$3; shift 3
-  local out rc
-  out=$("$@" 2>&1); rc=$?
-  if [ "$rc" != "$want" ]; then echo "FAIL $name: exit $rc, wanted $want"; echo "$out" | head -20; fails=$((fails + 1)); return; fi
-  if ! grep -qE -- "$pattern" <<<"$out"; then echo "FAIL $name: output lacks /$pattern/"; echo "$out" | head -20; fails=$((fails + 1)); return; fi
-  echo "ok   $name"
-}
+source "$(dirname "$0")/lib/checks.sh"
 
 expect "unknown flag prints usage, exits 2" 2 "^usage: ser-suite \\[OPTIONS\\]" "$suite" --no-such-flag
 expect "bad --validation value exits 2" 2 "--validation: maybe not in" "$suite" --validation=maybe
@@ -72,4 +64,4 @@ if grep -q '"name": "core.smoke.single_triangle"' "$json" && ! grep -q 'scene.mu
   echo "FAIL SIGTERM: unexpected JSON"; cat "$json"; fails=$((fails + 1)); fi
 rm -f "$json"
 
-[ "$fails" = 0 ] || { echo "$fails check(s) failed"; exit 1; }
+finish

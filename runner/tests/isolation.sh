@@ -5,17 +5,10 @@
 # two full runs give the same results apart from timings.
 set -u
 suite=$1
-fails=0
+source "$(dirname "$0")/lib/checks.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 ulimit -c 0  # the injected crashes would otherwise leave core files
-ok() { echo "ok   $1"; }
-bad() { echo "FAIL $1"; fails=$((fails + 1)); }
-check() {  # check NAME FILE PATTERN: FILE holds a line matching the extended regex PATTERN
-  if grep -qE -- "$3" "$2"; then ok "$1"; else bad "$1: $2 lacks /$3/"; head -c 3000 "$2"; echo; fi
-}
-# The case names a --json document or results file holds, sorted.
-names() { grep -oE '"name": ?"[a-z0-9_.]+"' "$1" | sed -E 's/.*"([a-z0-9_.]+)"$/\1/' | sort; }
 
 # Cases whose results do not depend on work in progress elsewhere: the smoke test and the queries.
 filter='core.smoke.*:ser.ext.query.*:ser.nv.query.*:ser.query.*'
@@ -101,4 +94,4 @@ else
   bad "two full runs differ"; head -40 "$tmp/diff"
 fi
 
-[ "$fails" = 0 ] || { echo "$fails check(s) failed"; exit 1; }
+finish

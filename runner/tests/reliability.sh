@@ -6,21 +6,10 @@
 set -u
 suite=$1
 src=$(cd "$(dirname "$0")/../.." && pwd)
-fails=0
+source "$(dirname "$0")/lib/checks.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 ulimit -c 0
-ok() { echo "ok   $1"; }
-bad() { echo "FAIL $1"; fails=$((fails + 1)); }
-expect() {  # expect NAME WANTED_STATUS PATTERN CMD...: runs CMD, checks its exit status and output
-  local name=$1 want=$2 pattern=$3; shift 3
-  local out rc
-  out=$("$@" 2>&1); rc=$?
-  if [ "$rc" != "$want" ]; then bad "$name: exit $rc, wanted $want"; echo "$out" | tail -20; return; fi
-  if ! grep -qE -- "$pattern" <<<"$out"; then bad "$name: output lacks /$pattern/"; echo "$out" | tail -20; return; fi
-  ok "$name"
-}
-names() { grep -oE '"name": ?"[a-z0-9_.]+"' "$1" | sed -E 's/.*"([a-z0-9_.]+)"$/\1/' | sort; }
 # Processes (other than this script's) whose environment holds MARK.
 marked() { grep -l "SER_TEST_MARK=$1" /proc/[0-9]*/environ 2>/dev/null | wc -l; }
 wait_for() {  # wait_for FILE PATTERN: up to 30 s for FILE to hold PATTERN
@@ -220,4 +209,4 @@ printf 'core.smoke.single_triangle,Fail\nno.such.case,Crash\n' > "$tmp/fails.txt
 expect "--fails: a name of no case warns and lists it" 1 "^  $tmp/fails.txt:2: no.such.case$" \
   "$suite" --filter 'core.smoke.*' --fails "$tmp/fails.txt"
 
-[ "$fails" = 0 ] || { echo "$fails check(s) failed"; exit 1; }
+finish

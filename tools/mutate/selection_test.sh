@@ -6,15 +6,7 @@ set -u
 mutate=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-fails=0
-expect() {  # expect NAME WANTED_STATUS PATTERN CMD...: runs CMD, checks its exit status and output
-  local name=$1 want=$2 pattern=$3; shift 3
-  local out rc
-  out=$("$@" 2>&1); rc=$?
-  if [ "$rc" != "$want" ]; then echo "FAIL $name: exit $rc, wanted $want"; echo "$out" | head -20; fails=$((fails + 1)); return; fi
-  if ! grep -qE -- "$pattern" <<<"$out"; then echo "FAIL $name: output lacks /$pattern/"; echo "$out" | head -20; fails=$((fails + 1)); return; fi
-  echo "ok   $name"
-}
+source "$(dirname "$0")/../../runner/tests/lib/checks.sh"
 expect "unknown flag exits 2" 2 "^ser-mutate: .*--no-such-flag" "$mutate" --no-such-flag
 expect "--timeout 0 exits 2" 2 "--timeout: Value 0 not in range" "$mutate" --timeout 0
 expect "a filter matching nothing exits 4, as ser-suite says it" 4 "^ser-mutate: no case matches --filter 'nothing.here' in tier default \(" \
@@ -31,4 +23,4 @@ expect "--tier narrows a caselist" 4 "in tier default with --caselist" "$mutate"
 printf 'scene.any_hit_accept\n' > "$tmp/scene.txt"
 expect "the caselist's cases run" 0 "^1 cases pass unmutated" \
   "$mutate" --caselist "$tmp/scene.txt" --operators 'builtin.t*' --list
-[ "$fails" = 0 ] || { echo "$fails check(s) failed"; exit 1; }
+finish
