@@ -68,7 +68,7 @@ Selection selectCases(const SelectionFlags& flags, const Baseline& baseline, con
   s.tier = !flags.caselists.empty() && !flags.tierGiven ? Tier::Full : parseTier(flags.tier).value();
   const std::optional<Shard> shard = flags.shard.empty() ? std::nullopt : std::optional(parseShard(flags.shard));
   for (const Case& c : all)
-    if (inTier(c.name, s.tier) && filter.matches(c.name) && gtestFilter.matches(c.name) &&
+    if (c.tier <= s.tier && filter.matches(c.name) && gtestFilter.matches(c.name) &&
         (flags.caselists.empty() || std::binary_search(listed.begin(), listed.end(), c.name)) &&
         !baseline.skipped(c.name)) {
       s.whole.push_back(c.name);

@@ -34,7 +34,7 @@ class CaseOrder {
  private:
   void byTier() {
     std::stable_sort(order_.begin(), order_.end(),
-                     [&](size_t a, size_t b) { return tierOf(d_.cases[a]->name) < tierOf(d_.cases[b]->name); });
+                     [&](size_t a, size_t b) { return d_.cases[a]->tier < d_.cases[b]->tier; });
   }
   const Discovery& d_;
   std::vector<size_t> order_;
