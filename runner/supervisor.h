@@ -1,8 +1,9 @@
 // The parent side of the isolating runner: runs cases in child processes (child.h) of the shared pool
-// (process_pool.h), a batch per child, up to `jobs` children at once, and turns what goes wrong into records: a child that dies during a case
-// (signal, abort, exit) gives that case Crash, a child that makes no progress within the timeout is killed
-// and the case gets Timeout; either way with what the child printed. The rest of the batch then goes to a
-// fresh child, and the run goes on to the end. The parent itself never touches Vulkan.
+// (process_pool.h), a batch per child, up to `jobs` children at once, and turns what goes wrong into
+// records: a child that dies during a case (signal, abort, exit) gives that case Crash, a child that makes
+// no progress within the timeout is killed and the case gets Timeout; either way with what the child
+// printed. The rest of the batch then goes to a fresh child, and the run goes on to the end. The parent
+// itself never touches Vulkan.
 #pragma once
 
 #include <optional>
