@@ -1,12 +1,17 @@
 #!/usr/bin/env bash
 # ser-mutate stopped by SIGTERM (a CI job's time limit): the mutants running end, no other starts, the
 # scores of those that ran are printed and written to --json (as a sample of the candidates, which run in a
-# random order), and the exit status is 128 + 15.
+# random order), and the exit status is 128 + 15. The signal comes once a mutant has been killed (not at a
+# fixed time: discovery takes longer on a loaded machine), while most are still to run.
 set -u
 mutate=$1
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-timeout --preserve-status -s TERM 4 "$mutate" --tier smoke --operators 'builtin.*,float.*' --json "$out/m.json" > "$out/log" 2>&1
+"$mutate" --tier smoke --operators 'builtin.*,float.*' --json "$out/m.json" > "$out/log" 2>&1 &
+pid=$!
+for _ in $(seq 600); do grep -q '^\[[0-9]*\] killed' "$out/log" && break; kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+kill -TERM "$pid"
+wait "$pid"
 rc=$?
 fail() { echo "FAIL $*"; cat "$out/log"; exit 1; }
 [ "$rc" = 143 ] || fail "exit $rc, wanted 143"
