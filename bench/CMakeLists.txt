@@ -1,6 +1,6 @@
 # ser-bench: the SER benchmark (runner/bench runs it). Not a test: CI only builds it, and a smoke run on
 # lavapipe (no SER there) checks that it measures plain tracing and exits 4.
-add_executable(ser-bench main.cpp gpu_timer.cpp vulkan_instance.cpp)
+add_executable(ser-bench main.cpp gpu_timer.cpp)
 target_include_directories(ser-bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(ser-bench PRIVATE ser_framework CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(ser-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -21,11 +21,11 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/gpu_timer.h"
-#include "bench/vulkan_instance.h"
 #include "framework/ser/activity.h"
 #include "framework/vk/accel.h"
 #include "framework/vk/check.h"
 #include "framework/vk/device.h"
+#include "framework/vk/instance.h"
 
 namespace {
 
@@ -74,8 +74,9 @@ std::string fixed(double v, int digits) {
 }
 
 int run(const Options& o) {
-  ser::BenchInstance instance(o.validation == "on", o.device, o.serEmulation);
-  const ser::DeviceInfo& info = instance.device();
+  const auto instance = ser::VulkanInstance::open(o.validation == "on" ? ser::ValidationMode::Required : ser::ValidationMode::Off,
+                                                 ser::parseSerEmulation(o.serEmulation).value_or(ser::SerEmulation::Off), o.device);
+  const ser::DeviceInfo& info = instance->select(o.device);
   if (auto reason = info.unsupportedReason({ser::Feature::RayTracingPipeline})) {
     std::cerr << "ser-bench: " << info.name << ": " << *reason << "\n";
     return kExitNoDevice;
@@ -192,7 +193,7 @@ int main(int argc, char** argv) {
   }
   try {
     return run(o);
-  } catch (const ser::BenchNoDevice& e) {
+  } catch (const ser::NoDeviceError& e) {
     std::cerr << "ser-bench: no Vulkan device: " << e.what() << "\n";
     return kExitNoDevice;
   } catch (const ser::NotSupportedError& e) {

@@ -49,9 +49,9 @@ TEST(DeclaredModules, EveryModuleOfEveryCaseCompilesAndValidates) {
 // scene, hint bit count or launch size (cases of one check, construct and stage share their code path); a
 // group whose every case is NotSupported on this device without compiling anything is listed and left out.
 TEST(DeclaredModules, AreWhatACaseCompiles) {
-  std::unique_ptr<Instance> instance;
+  std::unique_ptr<VulkanInstance> instance;
   try {
-    instance = Instance::open(ValidationMode::Off, SerEmulation::Auto, "");
+    instance = VulkanInstance::open(ValidationMode::Off, SerEmulation::Auto, "");
   } catch (const std::exception& e) {
     GTEST_SKIP() << "no Vulkan device: " << e.what();
   }
