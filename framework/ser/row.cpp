@@ -42,6 +42,7 @@ RayProgram RowPipeline::program() const {
   p.miss = {miss};
   if (secondMiss) p.miss.push_back(*secondMiss);
   p.hitGroups = {HitGroupShaders{closestHit, anyHit, intersection}};
+  if (secondClosestHit) p.hitGroups.push_back(HitGroupShaders{*secondClosestHit, {}, {}});
   p.recursionDepth = recursionDepth;
   return p;
 }
@@ -63,7 +64,10 @@ std::vector<uint32_t> runRow(Session& session, const FeatureSet& features, const
   d.scene = &scene;
   control.resize(kRowControlWords, 0);
   d.buffers = {BufferSpec::output(1, sizeof(uint32_t) * kRowWords * kRowRays), BufferSpec::input(2, control)};
-  d.sbt = p.secondMiss ? SbtDesc{{0, {}}, {{1, {}}, {2, {}}}, {{3, {}}}, {}} : SbtDesc{{0, {}}, {{1, {}}}, {{2, {}}}, {}};
+  d.sbt = SbtDesc{{0, {}}, {}, {}, {}};
+  uint32_t group = 1;
+  for (size_t m = 0; m < (p.secondMiss ? 2u : 1u); ++m) d.sbt.miss.push_back({group++, {}});
+  for (size_t h = 0; h < (p.secondClosestHit ? 2u : 1u); ++h) d.sbt.hit.push_back({group++, {}});
   d.launch.width = kRowRays;
   return dispatch(session, d).read<uint32_t>(1, size_t(kRowWords) * kRowRays);
 }

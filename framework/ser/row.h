@@ -30,10 +30,12 @@ Scene rowScene(RowGeometry geometry);
 inline bool rowRayHits(uint32_t ray) { return ray < kRowPrimitives; }
 
 // One pipeline: raygen, one miss, one hit group of closest-hit plus an optional any-hit or intersection.
+// Groups: raygen 0, the misses, then the hit groups; each group is the record of its index in its region.
 struct RowPipeline {
   ShaderModule raygen, miss, closestHit;
   std::optional<ShaderModule> anyHit, intersection;
-  std::optional<ShaderModule> secondMiss;  // miss record 1 (groups: raygen 0, misses 1-2, hit 3)
+  std::optional<ShaderModule> secondMiss;        // miss record 1
+  std::optional<ShaderModule> secondClosestHit;  // hit record 1: a triangle hit group of this closest-hit alone
   uint32_t recursionDepth = 1;
   RayProgram program() const;
   std::vector<ShaderModule> shaders() const;  // every module (for compile-only tests)

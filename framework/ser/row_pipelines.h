@@ -52,6 +52,6 @@ RowPipeline missSbtIndexPipeline(bool traced);
 RowPipeline incomingPayloadPipeline(Dialect d, Stage stage);
 
 inline constexpr uint32_t kRowHitKind = 7, kRowMissMarker = 0x3155, kRowHitMarker = 0xC0DE0000;
-inline constexpr uint32_t kRowMiss2Marker = 0x3255, kIncomingPayloadAdd = 0x00100000;
+inline constexpr uint32_t kRowMiss2Marker = 0x3255, kRowHit2Marker = 0xC1DE0000, kIncomingPayloadAdd = 0x00100000;
 
 }  // namespace ser

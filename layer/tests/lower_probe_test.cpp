@@ -6,6 +6,7 @@
 #include <spirv/unified1/spirv.hpp11>
 
 #include "framework/ser/activity.h"
+#include "framework/ser/query_pipelines.h"
 #include "framework/ser/reorder.h"
 #include "framework/ser/row_pipelines.h"
 #include "layer/lower/lower.h"
@@ -118,6 +119,16 @@ TEST(LowerSuitePipelines, QueryProceduralMissIndexAndIncomingPayload) {
   for (bool traced : {false, true}) pipelines.push_back(missSbtIndexPipeline(traced));
   for (Stage stage : {Stage::ClosestHit, Stage::Miss})
     pipelines.push_back(incomingPayloadPipeline(Dialect::Ext, stage));
+  for (const RowPipeline& p : pipelines) expectLowersCleanly(testutil::compileShaders(p.shaders()), p.raygen.name());
+}
+
+// Record-from-query, then a trace into the object, a set-index or a given index; and in a closest-hit or miss.
+TEST(LowerSuitePipelines, RecordFromQueryThenAndInStage) {
+  using namespace ser;
+  std::vector<RowPipeline> pipelines;
+  for (QueryThen t : {QueryThen::TraceNeverProceeded, QueryThen::TraceCommitted, QueryThen::SetIndex, QueryThen::GivenIndex})
+    pipelines.push_back(queryThenPipeline(t));
+  for (Stage stage : {Stage::ClosestHit, Stage::Miss}) pipelines.push_back(queryStagePipeline(stage));
   for (const RowPipeline& p : pipelines) expectLowersCleanly(testutil::compileShaders(p.shaders()), p.raygen.name());
 }
 

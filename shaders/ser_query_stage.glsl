@@ -1,0 +1,31 @@
+// Record-from-query in a closest-hit or miss shader (framework/ser/query_pipelines.h): the probe proceeds a
+// ray query to the end (closest-hit: the incoming ray, which commits the triangle it hit; miss: row ray
+// i % 16, which commits triangle i % 16), records it with SBT record index 1 and executes it with a payload of
+// its own: hit record 1's closest-hit must run. Words: 0 state, 1 primitive, 2 SBT record index, 4 execute
+// marker, 5 1 (the probe ran), 6 t-max; the incoming payload gets kQueryStageMarker (word 3 in ray generation).
+#extension GL_EXT_ray_query : require
+#include "ser_dialect.glsl"
+#include "ser_row.glsl"
+layout(location = 0) hitObjectAttribute vec2 attr;
+layout(location = 1) rayPayloadInEXT uint incomingPayload;
+layout(location = 2) rayPayloadEXT uint executePayload;
+
+void probe(uint i, vec3 origin) {
+  const uint o = i * kRowWords;
+  rayQueryEXT q;
+  rayQueryInitializeEXT(q, tlas, gl_RayFlagsOpaqueEXT, 0xFFu, origin, 0.0, kRowDirection, 100.0);
+  while (rayQueryProceedEXT(q)) {}
+  HitObject h;
+  hoRecordFromQuery(h, q, 1u, 0);
+  words[o] = (hoIsHit(h) ? 1u : 0u) | (hoIsMiss(h) ? 2u : 0u) | (hoIsEmpty(h) ? 4u : 0u);
+  if (hoIsHit(h)) {
+    words[o + 1u] = uint(hoGetPrimitiveIndex(h));
+    words[o + 2u] = hoGetSbtRecordIndex(h);
+    words[o + 6u] = floatBitsToUint(hoGetRayTMax(h));
+  }
+  words[o + 5u] = 1u;
+  executePayload = 0u;
+  hoExecute(h, 2);
+  words[o + 4u] = executePayload;
+  incomingPayload = 0x5157u;
+}
