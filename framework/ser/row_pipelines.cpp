@@ -152,4 +152,38 @@ RowPipeline incomingPayloadPipeline(Dialect d, Stage stage) {
   return p;
 }
 
+const char* arrayIndexingName(ArrayIndexing x) {
+  switch (x) {
+    case ArrayIndexing::Constant: return "constant";
+    case ArrayIndexing::Uniform: return "dynamically_uniform";
+    case ArrayIndexing::NonUniform: return "nonuniform";
+  }
+  return "?";
+}
+
+uint32_t arrayElement(ArrayIndexing x, uint32_t object, uint32_t ray) {
+  switch (x) {
+    case ArrayIndexing::Constant: return object;
+    case ArrayIndexing::Uniform: return kArrayPermutation[object];
+    case ArrayIndexing::NonUniform: return (object + ray) % kArrayLength;
+  }
+  return 0;
+}
+
+RowPipeline hitObjectArrayPipeline(Dialect d, ArrayIndexing x) {
+  Substitutions subs = {{"DIALECT", dialectMacro(d)}};
+  for (uint32_t j = 0; j < kArrayLength; ++j) {
+    const std::string n = std::to_string(j);
+    subs["ELEMENT_" + n] = x == ArrayIndexing::Constant  ? n
+                           : x == ArrayIndexing::Uniform ? "control[" + n + "]"
+                                                         : "nonuniformEXT((" + n + "u + i) % 5u)";
+  }
+  RowPipeline p;
+  p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_hit_object_array.rgen", subs};
+  p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row.rmiss", {}};
+  p.secondMiss = ShaderModule{VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row_miss2.rmiss", {}};
+  p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_row_plain.rchit", {}};
+  return p;
+}
+
 }  // namespace ser

@@ -50,6 +50,13 @@ RowPipeline missSbtIndexPipeline(bool traced);
 // Execute with the incoming payload from a closest-hit or a miss (ser.<d>.execute_incoming_payload.<stage>):
 // shaders/ser_incoming_payload.*.
 RowPipeline incomingPayloadPipeline(Dialect d, Stage stage);
+// An array of five hit objects (ser.<d>.hit_object_array.<indexing>): shaders/ser_hit_object_array.rgen.
+enum class ArrayIndexing { Constant, Uniform, NonUniform };
+const char* arrayIndexingName(ArrayIndexing x);  // "constant", "dynamically_uniform", "nonuniform"
+RowPipeline hitObjectArrayPipeline(Dialect d, ArrayIndexing x);
+// The element that holds object j for ray i; the uniform indexing reads kArrayPermutation from the control words.
+uint32_t arrayElement(ArrayIndexing x, uint32_t object, uint32_t ray);
+inline constexpr uint32_t kArrayLength = 5, kArrayPermutation[kArrayLength] = {3, 0, 4, 1, 2};
 
 inline constexpr uint32_t kRowHitKind = 7, kRowMissMarker = 0x3155, kRowHitMarker = 0xC0DE0000;
 inline constexpr uint32_t kRowMiss2Marker = 0x3255, kRowHit2Marker = 0xC1DE0000, kIncomingPayloadAdd = 0x00100000;

@@ -132,6 +132,16 @@ TEST(LowerSuitePipelines, RecordFromQueryThenAndInStage) {
   for (const RowPipeline& p : pipelines) expectLowersCleanly(testutil::compileShaders(p.shaders()), p.raygen.name());
 }
 
+// Arrays of hit objects: the redefined hit-object type carries the array and its access chains, whatever the index.
+TEST(LowerSuitePipelines, HitObjectArraysInBothDialects) {
+  using namespace ser;
+  for (Dialect d : {Dialect::Ext, Dialect::Nv})
+    for (ArrayIndexing x : {ArrayIndexing::Constant, ArrayIndexing::Uniform, ArrayIndexing::NonUniform}) {
+      const RowPipeline p = hitObjectArrayPipeline(d, x);
+      expectLowersCleanly(testutil::compileShaders(p.shaders()), p.raygen.name());
+    }
+}
+
 // The core twins use no SER: the lowering hands them back unchanged.
 TEST(LowerSuitePipelines, CoreTwinsAreLeftAlone) {
   using namespace ser;
