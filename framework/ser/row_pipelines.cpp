@@ -186,4 +186,12 @@ RowPipeline hitObjectArrayPipeline(Dialect d, ArrayIndexing x) {
   return p;
 }
 
+RowPipeline skipClosestHitPipeline(std::optional<Dialect> d) {
+  RowPipeline p;
+  p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_skip_closest_hit.rgen", {{"DIALECT", d ? dialectMacro(*d) : "CORE"}}};
+  p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_skip_closest_hit.rmiss", {}};
+  p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_skip_closest_hit.rchit", {}};
+  return p;
+}
+
 }  // namespace ser

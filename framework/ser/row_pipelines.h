@@ -57,6 +57,9 @@ RowPipeline hitObjectArrayPipeline(Dialect d, ArrayIndexing x);
 // The element that holds object j for ray i; the uniform indexing reads kArrayPermutation from the control words.
 uint32_t arrayElement(ArrayIndexing x, uint32_t object, uint32_t ray);
 inline constexpr uint32_t kArrayLength = 5, kArrayPermutation[kArrayLength] = {3, 0, 4, 1, 2};
+// A traced ray with SkipClosestHitShader, then executed (ser.<d>.skip_closest_hit.execute), or, with no dialect,
+// traced with traceRayEXT (core.skip_closest_hit.trace): shaders/ser_skip_closest_hit.*.
+RowPipeline skipClosestHitPipeline(std::optional<Dialect> d);
 
 inline constexpr uint32_t kRowHitKind = 7, kRowMissMarker = 0x3155, kRowHitMarker = 0xC0DE0000;
 inline constexpr uint32_t kRowMiss2Marker = 0x3255, kRowHit2Marker = 0xC1DE0000, kIncomingPayloadAdd = 0x00100000;

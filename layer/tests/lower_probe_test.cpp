@@ -142,11 +142,19 @@ TEST(LowerSuitePipelines, HitObjectArraysInBothDialects) {
     }
 }
 
+TEST(LowerSuitePipelines, SkipClosestHitInBothDialects) {
+  for (ser::Dialect d : {ser::Dialect::Ext, ser::Dialect::Nv}) {
+    const ser::RowPipeline p = ser::skipClosestHitPipeline(d);
+    expectLowersCleanly(testutil::compileShaders(p.shaders()), p.raygen.name());
+  }
+}
+
 // The core twins use no SER: the lowering hands them back unchanged.
 TEST(LowerSuitePipelines, CoreTwinsAreLeftAlone) {
   using namespace ser;
   std::vector<RowPipeline> core = {positionsPipeline(std::nullopt), tracePayloadPipeline(std::nullopt),
-                                   attributePipeline(std::nullopt, attributeTypes().front())};
+                                   attributePipeline(std::nullopt, attributeTypes().front()),
+                                   skipClosestHitPipeline(std::nullopt)};
   for (const RowPipeline& p : core) {
     const auto modules = testutil::compileShaders(p.shaders());
     const PipelineLowering out = lowerPipeline(stagesOf(modules), LoweringOptions{248, true});
