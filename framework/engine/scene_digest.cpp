@@ -41,6 +41,8 @@ uint64_t accelDigest(const Scene& scene) {
       if (g.isTriangles()) {
         b.vec(g.triangles().vertices);
         b.vec(g.triangles().indices);
+        b.pod(g.triangles().transform.has_value());
+        if (g.triangles().transform) b.pod(*g.triangles().transform);
       } else {
         b.vec(g.aabbs().boxes);
       }

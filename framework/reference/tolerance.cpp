@@ -22,6 +22,7 @@ Tolerances tolerancesFor(const Scene& scene, const Ray& ray, const HitRecord& ex
   tol.worldToObject = worldToObjectError(objectRay);
   if (geometry.isTriangles()) {
     const Triangles& tris = geometry.triangles();
+    if (tris.transform) throw std::invalid_argument("the reference model does not trace geometry transforms");
     const uint32_t p = expected.primitiveIndex;
     if (3 * size_t(p) + 2 >= tris.indices.size()) throw std::out_of_range("primitive index outside the geometry");
     const TriangleTest test = testTriangle(objectRay, {glm::dvec3(tris.vertices.at(tris.indices[3 * p])),

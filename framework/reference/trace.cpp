@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "framework/reference/flags.h"
 #include "framework/reference/instance_space.h"
@@ -101,6 +102,7 @@ struct EdgeDoubt {
 
 void addTriangleSites(const Context& ctx, const Triangles& tris, std::vector<Site>& sites,
                       std::vector<EdgeDoubt>& edges) {
+  if (tris.transform) throw std::invalid_argument("the reference model does not trace geometry transforms");
   const uint32_t count = uint32_t(tris.indices.size() / 3);
   for (uint32_t p = 0; p < count; ++p) {
     const std::array<glm::dvec3, 3> v = {glm::dvec3(tris.vertices.at(tris.indices[3 * p])),

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -38,6 +39,10 @@ struct Aabb {
 struct Triangles {
   std::vector<glm::vec3> vertices;
   std::vector<uint32_t> indices;
+  // VkAccelerationStructureGeometryTrianglesDataKHR::transformData: the BLAS holds the vertices transformed by
+  // it. The reference model does not trace such geometry (it throws); only the row scene's position-fetch
+  // variant uses it.
+  std::optional<Transform> transform;
 };
 
 // Axis-aligned boxes, each a procedural primitive; the primitive index the GPU reports is the box's index.

@@ -18,6 +18,7 @@ Scene rowScene(RowGeometry geometry) {
       t.vertices.insert(t.vertices.end(), {{float(k), 0, 2}, {k + 0.5f, 0, 2}, {float(k), 0.5f, 2}});
       t.indices.insert(t.indices.end(), {3 * k, 3 * k + 1, 3 * k + 2});
     }
+    if (geometry == RowGeometry::TransformedTriangles) t.transform = Transform::translation({0, 0, kRowGeometryShiftZ});
     g.shape = t;
   }
   s.blases.push_back(Blas{{g}});

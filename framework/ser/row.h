@@ -24,8 +24,12 @@ class Session;
 
 inline constexpr uint32_t kRowPrimitives = 16, kRowRays = 18, kRowWords = 32, kRowControlWords = 8;
 inline constexpr float kRowShift = 64;
+inline constexpr float kRowGeometryShiftZ = 1;  // RowGeometry::TransformedTriangles
 
-enum class RowGeometry { Boxes, OpaqueTriangles, NonOpaqueTriangles };
+// TransformedTriangles: the opaque triangles with a geometry transform
+// (transformData: a translation by kRowGeometryShiftZ along z, so triangle k lies at z = 3 and every ray still
+// hits its own).
+enum class RowGeometry { Boxes, OpaqueTriangles, NonOpaqueTriangles, TransformedTriangles };
 Scene rowScene(RowGeometry geometry);
 inline bool rowRayHits(uint32_t ray) { return ray < kRowPrimitives; }
 

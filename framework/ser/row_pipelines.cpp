@@ -65,11 +65,28 @@ RowPipeline attributePipeline(std::optional<Dialect> d, const AttributeType& t) 
   return p;
 }
 
-RowPipeline positionsPipeline(std::optional<Dialect> d) {
+RowPipeline positionsPipeline(std::optional<Dialect> d, bool fromQuery) {
   RowPipeline p;
-  p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_positions.rgen", {{"DIALECT", d ? dialectMacro(*d) : "CORE"}}};
+  p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_positions.rgen",
+              {{"DIALECT", d ? dialectMacro(*d) : "CORE"}, {"FROM_QUERY", fromQuery ? "1" : "0"}}};
   p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row.rmiss", {}};
   p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_positions.rchit", {}};
+  return p;
+}
+
+RowPipeline positionsStagePipeline(Stage stage) {
+  const ShaderModule executed{VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_positions.rchit", {}};
+  RowPipeline p;
+  p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_query_stage.rgen", {}};
+  if (stage == Stage::Miss) {
+    p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_positions_stage.rmiss", {}};
+    p.closestHit = executed;
+  } else {
+    p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row.rmiss", {}};
+    p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_positions_stage.rchit", {}};
+  }
+  p.secondClosestHit = executed;
+  p.recursionDepth = 2;  // raygen -> closest-hit / miss -> the executed closest-hit
   return p;
 }
 

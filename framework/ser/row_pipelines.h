@@ -1,7 +1,7 @@
 // The pipelines of the row-scene families (framework/ser/row.h) and what each leaves per ray:
 //   procedural attributes (ser.<d>.procedural_attributes.<type>): shaders/ser_attributes.*; words 0 state,
 //     1 primitive, 2 hit kind, 3 execute marker, 4.. the hit object's attributes, 16.. the closest-hit's.
-//   triangle vertex positions (ser.ext.triangle_vertex_positions.<where>, core.triangle_vertex_positions):
+//   triangle vertex positions (ser.ext.triangle_vertex_positions.*, core.triangle_vertex_positions.*):
 //     shaders/ser_positions.*; words 0 state, 1 primitive, 3 execute marker, 4..12 the hit object's three
 //     vertices, 16..24 the closest-hit's gl_HitTriangleVertexPositionsEXT.
 //   SBT record index (ser.<d>.sbt_record_index.<value>): shaders/ser_sbt_index.rgen; words 0 state,
@@ -34,7 +34,10 @@ const std::vector<AttributeType>& attributeTypes();
 // No dialect: core ray tracing, traceRayEXT in place of the hit object (only the closest-hit words are written).
 RowPipeline attributePipeline(std::optional<Dialect> d, const AttributeType& t);
 // Triangle vertex positions (position fetch): EXT or, with no dialect, core ray tracing. NV has no getter.
-RowPipeline positionsPipeline(std::optional<Dialect> d);
+// fromQuery (EXT): the object is recorded from a ray query instead of traced.
+RowPipeline positionsPipeline(std::optional<Dialect> d, bool fromQuery = false);
+// The same from a query in a closest-hit or miss shader (EXT): shaders/ser_positions_stage.*, words in its header.
+RowPipeline positionsStagePipeline(Stage stage);
 RowPipeline sbtIndexPipeline(Dialect d);
 // No dialect: the core twin (traceRayEXT; the closest-hit or miss marks the payload: word 5).
 RowPipeline tracePayloadPipeline(std::optional<Dialect> d);

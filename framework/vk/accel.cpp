@@ -52,6 +52,11 @@ SceneAccel::SceneAccel(Device& device, const Scene& scene) : device_(device) {
         t.maxVertex = tri.vertices.empty() ? 0 : static_cast<uint32_t>(tri.vertices.size() - 1);
         t.indexType = VK_INDEX_TYPE_UINT32;
         t.indexData.deviceAddress = indices;
+        if (tri.transform) {
+          const VkTransformMatrixKHR m = toVk(*tri.transform);
+          inputs_.push_back(makeBuffer(device, std::span<const VkTransformMatrixKHR>(&m, 1), kBuildInput));
+          t.transformData.deviceAddress = inputs_.back().address();
+        }
       } else {
         static_assert(sizeof(Aabb) == sizeof(VkAabbPositionsKHR));
         inputs_.push_back(makeBuffer(device, std::span<const Aabb>(g.aabbs().boxes), kBuildInput));

@@ -23,7 +23,11 @@ const AsBinding* AsPlan::find(uint32_t set, uint32_t binding) const {
 }
 
 Ctx::Ctx(Module& module, const LoweringOptions& o, VkShaderStageFlagBits s, const AsPlan& p)
-    : m(module), b(module), opt(o), stage(s), plan(p) {}
+    : m(module), b(module), opt(o), stage(s), plan(p) {
+  m.forEach([&](const Instruction& i) {
+    readsPositions = readsPositions || i.opcode == uint32_t(Op::OpHitObjectGetIntersectionTriangleVertexPositionsEXT);
+  });
+}
 
 uint32_t Ctx::memberType(uint32_t member) {
   if (members_.empty()) {

@@ -57,6 +57,9 @@ class Ctx {
   VkShaderStageFlagBits stage;
   const AsPlan& plan;
   uint32_t entryFunction = 0;
+  // The module reads triangle vertex positions of a hit object (OpHitObjectGetIntersectionTriangleVertexPositionsEXT,
+  // before lowering): a from-query object must then carry its committed triangle's positions.
+  bool readsPositions = false;
 
   // The HitObjectValue struct (the redefined OpTypeHitObject*, or a fresh struct).
   uint32_t ho();

@@ -1,5 +1,7 @@
 // The helper functions the lowering adds to a module (DESIGN.md "How each operation is lowered"). They may
 // hold any structured control flow; the application's functions only call them.
+#include <algorithm>
+
 #include <spirv/unified1/GLSL.std.450.h>
 #include <spirv/unified1/spirv.hpp11>
 
@@ -323,11 +325,23 @@ uint32_t Ctx::fnFromQuery(uint32_t rqPtrType) {
     f.ifThen(e.op(uint32_t(Op::OpINotEqual), bl, {type, cu(0)}), [&] {
       auto get = [&](Op op, uint32_t t) { return e.op(uint32_t(op), t, {rq, committed}); };
       uint32_t positions = b.cNull(memberType(kMPositions));
-      const bool fetch = [&] {
+      const bool declared = [&] {
         for (const Instruction& c : m.capabilities)
           if (c.ops[0] == uint32_t(spv::Capability::RayQueryPositionFetchKHR)) return true;
         return false;
       }();
+      // The object's positions are the committed triangle's (SPV_EXT_shader_invocation_reorder,
+      // OpHitObjectGetIntersectionTriangleVertexPositionsEXT: "the triangle encoded in the hit object"). A module
+      // that reads them need not declare ray query position fetch itself; with the device's position fetch
+      // enabled (rayTracingPositionFetch covers RayQueryPositionFetchKHR) and a ray query here, the lowering may.
+      const bool fetch = declared || (opt.positionFetch && readsPositions);
+      if (fetch && !declared) {
+        m.capabilities.push_back({uint32_t(Op::OpCapability), {uint32_t(spv::Capability::RayQueryPositionFetchKHR)}});
+        const bool named = std::any_of(m.extensions.begin(), m.extensions.end(), [](const Instruction& x) {
+          return spirv::decodeString(x.ops, 0) == "SPV_KHR_ray_tracing_position_fetch";
+        });
+        if (!named) m.extensions.push_back({uint32_t(Op::OpExtension), spirv::encodeString("SPV_KHR_ray_tracing_position_fetch")});
+      }
       const uint32_t posVar = fetch ? f.localVar(memberType(kMPositions)) : 0;
       if (fetch) e.store(posVar, positions);
       f.ifThen(

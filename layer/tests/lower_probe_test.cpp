@@ -149,6 +149,42 @@ TEST(LowerSuitePipelines, SkipClosestHitInBothDialects) {
   }
 }
 
+bool declares(const std::vector<uint32_t>& words, spv::Capability cap) {
+  const spirv::Module m = spirv::Module::parse(words);
+  for (const auto& c : m.capabilities)
+    if (c.ops[0] == uint32_t(cap)) return true;
+  return false;
+}
+
+// A from-query object's positions are the committed triangle's (OpHitObjectGetIntersectionTriangleVertexPositionsEXT:
+// "the triangle encoded in the hit object"). The application's module reads them through the hit object only, so it
+// declares no ray query position fetch: the lowering adds RayQueryPositionFetchKHR where it reads them from the query.
+TEST(LowerSuitePipelines, FromQueryPositionsAreReadFromTheQuery) {
+  using namespace ser;
+  for (const RowPipeline& p : {positionsPipeline(Dialect::Ext, true), positionsStagePipeline(Stage::ClosestHit),
+                               positionsStagePipeline(Stage::Miss)}) {
+    const auto modules = testutil::compileShaders(p.shaders());
+    expectLowersCleanly(modules, p.raygen.name(), LoweringOptions{248, true});
+    const PipelineLowering out = lowerPipeline(stagesOf(modules), LoweringOptions{248, true});
+    bool recorded = false;
+    for (size_t i = 0; i < modules.size(); ++i) {
+      if (declares(modules[i].second, spv::Capability::RayQueryPositionFetchKHR)) continue;
+      const spirv::Module in = spirv::Module::parse(modules[i].second);
+      bool fromQuery = false;
+      in.forEach([&](const spirv::Instruction& x) { fromQuery = fromQuery || x.opcode == uint32_t(spv::Op::OpHitObjectRecordFromQueryEXT); });
+      if (!fromQuery) continue;
+      recorded = true;
+      EXPECT_TRUE(declares(out.stages[i], spv::Capability::RayQueryPositionFetchKHR)) << p.raygen.name() << " stage " << i;
+      bool reads = false;
+      spirv::Module::parse(out.stages[i]).forEach([&](const spirv::Instruction& x) {
+        reads = reads || x.opcode == uint32_t(spv::Op::OpRayQueryGetIntersectionTriangleVertexPositionsKHR);
+      });
+      EXPECT_TRUE(reads) << p.raygen.name() << " stage " << i;
+    }
+    EXPECT_TRUE(recorded) << p.raygen.name() << ": no stage records from a query without declaring position fetch";
+  }
+}
+
 // The core twins use no SER: the lowering hands them back unchanged.
 TEST(LowerSuitePipelines, CoreTwinsAreLeftAlone) {
   using namespace ser;
