@@ -3,7 +3,7 @@
 // name's shape: a family with more or fewer name parts gets the tier its parameters give.
 //
 // The name is the fields in declaration order, those that are set, joined by dots:
-//   root . dialect . family . construct . bits_<hintBits> . <launch> . check . variant . stage . scene
+//   root . dialect . family . construct . bits_<hintBits> . <launch> | max_launch . check . variant . stage . scene
 // e.g. ser.nv.trace.instance_id.closest_hit.multi_instance (root, dialect, construct, check, stage, scene) or
 // ser.ext.reorder.hit_object.thread_hint.bits_16.per_lane.multi_instance (family "reorder.hit_object").
 #pragma once
@@ -34,6 +34,7 @@ struct CaseParams {
   std::string construct;  // how the object under test is made: "trace", "record_miss", "thread_hint"
   std::optional<uint32_t> hintBits;  // a reorder hint's bit count: "bits_<n>"
   std::optional<uint32_t> launch;    // invocations, for a launch beyond the family's usual size
+  bool maxLaunch = false;            // a launch of about the device's maxRayDispatchInvocationCount: "max_launch"
   std::string check;                 // what is checked: a getter, a hint kind, a type, a value
   std::string variant;               // a further axis: a reorder shape, where a value is read
   std::optional<Stage> stage;        // where the hit object is made and used; none: ray generation

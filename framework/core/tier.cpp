@@ -28,6 +28,7 @@ Tier tierOf(const CaseParams& p) {
   if (p.scene) tier = std::max(tier, sceneTier(*p.scene, p.stage.value_or(Stage::Raygen)));
   if (p.hintBits) tier = std::max(tier, hintBitsTier(*p.hintBits));
   if (p.launch) tier = std::max(tier, Tier::Default);
+  if (p.maxLaunch) tier = Tier::Full;
   return tier;
 }
 

@@ -1,7 +1,5 @@
 #include "framework/ser/row.h"
 
-#include "framework/engine/ray_dispatch.h"
-
 namespace ser {
 
 Scene rowScene(RowGeometry geometry) {
@@ -57,20 +55,27 @@ uint32_t rowWord(uint32_t primitive, uint32_t j, bool floatLane) {
 
 std::vector<uint32_t> runRow(Session& session, const FeatureSet& features, const RowPipeline& p,
                              RowGeometry geometry, std::vector<uint32_t> control) {
-  // Bindings: 0 TLAS, 1 kRowWords words per ray, 2 control words.
+  return runRowLaunch(session, features, p, geometry, std::move(control), Launch{kRowRays, 1, 1},
+                      size_t(kRowWords) * kRowRays);
+}
+
+std::vector<uint32_t> runRowLaunch(Session& session, const FeatureSet& features, const RowPipeline& p,
+                                   RowGeometry geometry, std::vector<uint32_t> control, Launch launch,
+                                   size_t outputWords) {
+  // Bindings: 0 TLAS, 1 the output words, 2 control words.
   const Scene scene = rowScene(geometry);
   RayDispatch d;
   d.features = features;
   d.program = p.program();
   d.scene = &scene;
   control.resize(kRowControlWords, 0);
-  d.buffers = {BufferSpec::output(1, sizeof(uint32_t) * kRowWords * kRowRays), BufferSpec::input(2, control)};
+  d.buffers = {BufferSpec::output(1, sizeof(uint32_t) * outputWords), BufferSpec::input(2, control)};
   d.sbt = SbtDesc{{0, {}}, {}, {}, {}};
   uint32_t group = 1;
   for (size_t m = 0; m < (p.secondMiss ? 2u : 1u); ++m) d.sbt.miss.push_back({group++, {}});
   for (size_t h = 0; h < (p.secondClosestHit ? 2u : 1u); ++h) d.sbt.hit.push_back({group++, {}});
-  d.launch.width = kRowRays;
-  return dispatch(session, d).read<uint32_t>(1, size_t(kRowWords) * kRowRays);
+  d.launch = launch;
+  return dispatch(session, d).read<uint32_t>(1, outputWords);
 }
 
 }  // namespace ser

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "framework/engine/ray_dispatch.h"
 #include "framework/scene/scene.h"
 #include "framework/ser/probe.h"
 #include "framework/vk/features.h"
@@ -49,6 +50,10 @@ struct RowPipeline {
 // kRowWords words per ray (the dispatch is cached in the session).
 std::vector<uint32_t> runRow(Session& session, const FeatureSet& features, const RowPipeline& pipeline,
                              RowGeometry geometry, std::vector<uint32_t> control);
+// The same with another launch and `outputWords` words in binding 1 (zeroed before the dispatch).
+std::vector<uint32_t> runRowLaunch(Session& session, const FeatureSet& features, const RowPipeline& pipeline,
+                                   RowGeometry geometry, std::vector<uint32_t> control, Launch launch,
+                                   size_t outputWords);
 
 // What shaders/ser_row.glsl's rowWord gives: pcgHash(k * 8 + j), or for a float lane the same bits with the
 // exponent forced into [0.5, 2) (finite, normal, never flushed).

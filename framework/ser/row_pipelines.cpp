@@ -211,4 +211,15 @@ RowPipeline skipClosestHitPipeline(std::optional<Dialect> d) {
   return p;
 }
 
+RowPipeline launchShapePipeline(Dialect d, bool hitObjectHint, bool rowSums) {
+  RowPipeline p;
+  p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_launch_shape.rgen",
+              {{"DIALECT", dialectMacro(d)}, {"HIT_OBJECT_HINT", hitObjectHint ? "1" : "0"}, {"ROW_SUMS", rowSums ? "1" : "0"}}};
+  p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row.rmiss", {}};
+  p.secondMiss = ShaderModule{VK_SHADER_STAGE_MISS_BIT_KHR, "ser_row_miss2.rmiss", {}};
+  p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_row_plain.rchit", {}};
+  p.secondClosestHit = ShaderModule{VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_row_hit2.rchit", {}};
+  return p;
+}
+
 }  // namespace ser

@@ -63,6 +63,9 @@ inline constexpr uint32_t kArrayLength = 5, kArrayPermutation[kArrayLength] = {3
 // A traced ray with SkipClosestHitShader, then executed (ser.<d>.skip_closest_hit.execute), or, with no dialect,
 // traced with traceRayEXT (core.skip_closest_hit.trace): shaders/ser_skip_closest_hit.*.
 RowPipeline skipClosestHitPipeline(std::optional<Dialect> d);
+// 2D and 3D launches (ser.<d>.launch_shape.*): shaders/ser_launch_shape.rgen. hitObjectHint: reorderThread(h,
+// hint, 1), else reorderThread(hint, 1); rowSums: per-row sums instead of a word per invocation.
+RowPipeline launchShapePipeline(Dialect d, bool hitObjectHint, bool rowSums);
 
 inline constexpr uint32_t kRowHitKind = 7, kRowMissMarker = 0x3155, kRowHitMarker = 0xC0DE0000;
 inline constexpr uint32_t kRowMiss2Marker = 0x3255, kRowHit2Marker = 0xC1DE0000, kIncomingPayloadAdd = 0x00100000;

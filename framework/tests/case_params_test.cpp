@@ -31,6 +31,8 @@ TEST(CaseParams, NamesOfEveryShape) {
             "ser.ext.reorder.hit_object.thread_hint.bits_16.per_lane.mixed_triangles_aabbs");
   EXPECT_EQ(caseName({.dialect = Dialect::Nv, .family = "reorder.large_launch", .launch = 65536, .check = "per_lane"}),
             "ser.nv.reorder.large_launch.65536.per_lane");
+  EXPECT_EQ(caseName({.dialect = Dialect::Nv, .family = "launch_shape", .maxLaunch = true, .check = "wide_x"}),
+            "ser.nv.launch_shape.max_launch.wide_x");
   EXPECT_EQ(caseName({.dialect = Dialect::Ext, .family = "reorder.live_state", .check = "int64", .variant = "loop"}),
             "ser.ext.reorder.live_state.int64.loop");
   EXPECT_EQ(caseName({.dialect = Dialect::Ext, .family = "execute_incoming_payload", .stage = Stage::Miss}),

@@ -72,6 +72,8 @@ TEST(Tier, ReorderHintBitsAndLaunches) {
             Tier::Default);
   EXPECT_EQ(tierOf(CaseParams{.dialect = Dialect::Nv, .family = "reorder.live_state", .check = "int64", .variant = "loop"}),
             Tier::Smoke);
+  EXPECT_EQ(tierOf(CaseParams{.dialect = Dialect::Ext, .family = "launch_shape", .maxLaunch = true, .check = "wide_x"}),
+            Tier::Full);
 }
 
 TEST(Tier, ACaseIsInTheLargestTierOfItsParameters) {

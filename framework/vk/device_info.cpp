@@ -112,6 +112,10 @@ DeviceInfo queryDeviceInfo(VkPhysicalDevice device, uint32_t index) {
                                        rt.shaderGroupBaseAlignment, rt.maxShaderGroupStride,
                                        rt.maxRayRecursionDepth, rt.maxRayHitAttributeSize,
                                        rt.maxRayDispatchInvocationCount};
+  if (hasRt)
+    for (int i = 0; i < 3; ++i)
+      info.rayTracing->maxLaunchSize[i] = uint64_t(props.properties.limits.maxComputeWorkGroupCount[i]) *
+                                          props.properties.limits.maxComputeWorkGroupSize[i];
   if (hasSerExt)
     info.serExt = SerInfo{info.extensions[VK_EXT_RAY_TRACING_INVOCATION_REORDER_EXTENSION_NAME],
                           serExtF.rayTracingInvocationReorder == VK_TRUE,

@@ -23,6 +23,9 @@ struct RayTracingLimits {
   uint32_t maxRayRecursionDepth = 0;
   uint32_t maxRayHitAttributeSize = 0;
   uint32_t maxRayDispatchInvocationCount = 0;
+  // vkCmdTraceRaysKHR's width, height and depth bounds: maxComputeWorkGroupCount[i] * maxComputeWorkGroupSize[i]
+  // (VUID-vkCmdTraceRaysKHR-width-03638, -height-03639, -depth-03640).
+  uint64_t maxLaunchSize[3] = {0, 0, 0};
 };
 
 // One of the two SER extensions, as the device exposes it.

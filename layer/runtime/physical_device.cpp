@@ -1,5 +1,7 @@
 // Physical device queries: the two SER extensions appear, their features read VK_TRUE, their properties
-// report the NONE hint (the emulation never reorders) and the required minimum SBT record index.
+// report the NONE hint (the emulation never reorders) and the required minimum SBT record index, and
+// maxRayDispatchInvocationCount is no more than the emulation's side buffer serves.
+#include <algorithm>
 #include <cstring>
 
 #include "runtime/intercepts.h"
@@ -50,12 +52,30 @@ void features2(VkPhysicalDevice pd, VkPhysicalDeviceFeatures2* f, bool khr) {
   }
 }
 
+// The largest launch whose side buffer (kSlotBytes per invocation, one allocation) the emulation can make:
+// kMaxSlots, and no more than maxMemoryAllocationSize and maxBufferSize allow.
+uint32_t emulatedLaunchLimit(VkPhysicalDevice pd, void (*down)(VkPhysicalDevice, VkPhysicalDeviceProperties2*)) {
+  VkPhysicalDeviceMaintenance4Properties m4{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_4_PROPERTIES};
+  VkPhysicalDeviceMaintenance3Properties m3{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES, &m4};
+  VkPhysicalDeviceProperties2 p{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &m3};
+  down(pd, &p);
+  VkDeviceSize bytes = m3.maxMemoryAllocationSize;
+  if (p.properties.apiVersion >= VK_API_VERSION_1_3 && m4.maxBufferSize) bytes = std::min(bytes, m4.maxBufferSize);
+  return static_cast<uint32_t>(std::min<VkDeviceSize>(kMaxSlots, bytes / kSlotBytes));
+}
+
 void properties2(VkPhysicalDevice pd, VkPhysicalDeviceProperties2* p, bool khr) {
   InstanceData* inst = instanceOf(pd);
   auto down = khr ? inst->vt.GetPhysicalDeviceProperties2KHR : inst->vt.GetPhysicalDeviceProperties2;
   if (!physicalDeviceEmulates(*inst, pd)) return down(pd, p);
   ChainUnlinker unlink(p, kSerPropertyTypes);
   down(pd, p);
+  // Every trace of a lowered pipeline needs a slot per invocation: the launch limit is the emulation's.
+  for (auto* s = reinterpret_cast<VkBaseOutStructure*>(p->pNext); s; s = s->pNext)
+    if (s->sType == VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_PIPELINE_PROPERTIES_KHR) {
+      auto* rtp = reinterpret_cast<VkPhysicalDeviceRayTracingPipelinePropertiesKHR*>(s);
+      rtp->maxRayDispatchInvocationCount = std::min(rtp->maxRayDispatchInvocationCount, emulatedLaunchLimit(pd, down));
+    }
   for (VkBaseOutStructure* s : unlink.removed()) {
     if (s->sType == VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_INVOCATION_REORDER_PROPERTIES_EXT) {
       auto* e = reinterpret_cast<VkPhysicalDeviceRayTracingInvocationReorderPropertiesEXT*>(s);

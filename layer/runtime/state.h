@@ -25,6 +25,10 @@ Mode mode();  // from VK_SER_EMULATION, read once
 
 inline constexpr const char* kLayerName = "VK_LAYER_SER_emulation";
 inline constexpr uint32_t kSlotWords = 76;       // DESIGN.md, side buffer slot
+// The most invocations one trace of a lowered pipeline can have: each needs a mode word and a slot, and the
+// side buffer stays below 4 GiB (DESIGN.md, "What the shaders read").
+inline constexpr uint32_t kSlotBytes = 4 * (kSlotWords + 1);
+inline constexpr uint32_t kMaxSlots = UINT32_MAX / kSlotBytes;
 inline constexpr uint32_t kDispatchHeaderWords = 24;
 inline constexpr uint32_t kAsEntryWords = 8;
 inline constexpr uint32_t kInstanceBytes = 64;   // sizeof(VkAccelerationStructureInstanceKHR)

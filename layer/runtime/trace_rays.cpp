@@ -38,7 +38,7 @@ bool prepareDispatch(DeviceData& dev, VkCommandBuffer cb, CmdState& cmd, const P
                      const VkStridedDeviceAddressRegionKHR& miss, const VkStridedDeviceAddressRegionKHR& hit,
                      uint32_t w, uint32_t h, uint32_t d) {
   const uint64_t slots64 = uint64_t(w) * h * d;
-  if (slots64 > UINT32_MAX / (kSlotWords * 4)) {
+  if (slots64 > kMaxSlots) {
     cmd.fail("a trace of " + std::to_string(slots64) + " rays is too large for the emulation's side buffer");
     return false;
   }

@@ -149,6 +149,16 @@ TEST(LowerSuitePipelines, SkipClosestHitInBothDialects) {
   }
 }
 
+// 2D and 3D launches: a word per invocation or per-row sums, reordered by hint or by object and hint.
+TEST(LowerSuitePipelines, LaunchShapesInBothDialects) {
+  for (ser::Dialect d : {ser::Dialect::Ext, ser::Dialect::Nv})
+    for (bool hitObjectHint : {false, true})
+      for (bool rowSums : {false, true}) {
+        const ser::RowPipeline p = ser::launchShapePipeline(d, hitObjectHint, rowSums);
+        expectLowersCleanly(testutil::compileShaders(p.shaders()), p.raygen.name());
+      }
+}
+
 bool declares(const std::vector<uint32_t>& words, spv::Capability cap) {
   const spirv::Module m = spirv::Module::parse(words);
   for (const auto& c : m.capabilities)

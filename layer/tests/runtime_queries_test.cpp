@@ -1,5 +1,6 @@
 // Test that the emulated extensions, features and properties appear with the values DESIGN.md gives, and
 // that the other structs of the same query chains are still answered by the driver.
+#include <algorithm>
 #include <cstring>
 
 #include "runtime_fixture.h"
@@ -75,6 +76,18 @@ TEST_F(RuntimeQueries, PropertiesHintNoneAndMinimumRecordIndex) {
   EXPECT_EQ(ext.maxShaderBindingTableRecordIndex, (1u << 28) - 1);  // the required minimum, 268435455
   EXPECT_EQ(nv.rayTracingInvocationReorderReorderingHint, VK_RAY_TRACING_INVOCATION_REORDER_MODE_NONE_NV);
   EXPECT_EQ(rt.shaderGroupHandleSize, 32u) << "lavapipe's handle size, from the driver";
+}
+
+TEST_F(RuntimeQueries, LaunchLimitIsWhatTheSideBufferServes) {
+  // 308 bytes per invocation (a mode word and a 76-word slot) in one allocation below 4 GiB (DESIGN.md); lavapipe's
+  // own limit (2^30) is larger, so the layer's is the one reported.
+  VkPhysicalDeviceMaintenance4Properties m4{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_4_PROPERTIES};
+  VkPhysicalDeviceMaintenance3Properties m3{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES, &m4};
+  VkPhysicalDeviceRayTracingPipelinePropertiesKHR rt{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_PIPELINE_PROPERTIES_KHR, &m3};
+  VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &rt};
+  vkGetPhysicalDeviceProperties2(physical, &p2);
+  const VkDeviceSize bytes = std::min<VkDeviceSize>({0xFFFFFFFFu, m3.maxMemoryAllocationSize, m4.maxBufferSize});
+  EXPECT_EQ(rt.maxRayDispatchInvocationCount, bytes / 308);
 }
 
 TEST_F(RuntimeQueries, DeviceWithSerFeaturesEnabledIsCreated) {
