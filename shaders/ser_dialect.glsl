@@ -34,6 +34,11 @@
 #define hoSetSbtRecordIndex hitObjectSetShaderBindingTableRecordIndexEXT
 #define hoReorderExecute hitObjectReorderExecuteEXT
 #define hoTraceReorderExecute hitObjectTraceReorderExecuteEXT
+// Motion forms (the including shader enables GL_NV_ray_tracing_motion_blur).
+#define hoTraceRayMotion hitObjectTraceRayMotionEXT
+#define hoRecordMissMotion(h, flags, index, o, tmin, d, tmax, time) hitObjectRecordMissMotionEXT(h, flags, index, o, tmin, d, tmax, time)
+#define hoGetCurrentTime hitObjectGetCurrentTimeEXT
+#define hoTraceMotionReorderExecute hitObjectTraceMotionReorderExecuteEXT
 #define reorderThread reorderThreadEXT
 #elif defined(SER_NV)
 #extension GL_NV_shader_invocation_reorder : require
@@ -65,6 +70,9 @@
 #define hoGetAttributes hitObjectGetAttributesNV
 #define hoGetShaderRecordBufferHandle hitObjectGetShaderRecordBufferHandleNV
 #define hoGetSbtRecordIndex hitObjectGetShaderBindingTableRecordIndexNV
+#define hoTraceRayMotion hitObjectTraceRayMotionNV
+#define hoRecordMissMotion(h, flags, index, o, tmin, d, tmax, time) hitObjectRecordMissMotionNV(h, index, o, tmin, d, tmax, time)
+#define hoGetCurrentTime hitObjectGetCurrentTimeNV
 #define reorderThread reorderThreadNV
 #else
 #error "define SER_EXT or SER_NV before including ser_dialect.glsl"

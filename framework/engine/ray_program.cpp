@@ -28,12 +28,13 @@ std::string RayProgram::key() const {
   for (const HitGroupShaders& g : hitGroups)
     k += "|hit " + opt(g.closestHit) + "," + opt(g.anyHit) + "," + opt(g.intersection);
   if (sceneHitGroups) k += "|scene " + sceneHitGroups->triangleClosestHit.name() + "," + sceneHitGroups->sphereClosestHit.name();
-  return k + "|depth " + std::to_string(recursionDepth);
+  return k + "|depth " + std::to_string(recursionDepth) + (allowMotion ? "|motion" : "");
 }
 
 RtPipelineDesc RayProgram::compile() const {
   RtPipelineDesc d;
   d.maxRecursionDepth = recursionDepth;
+  d.allowMotion = allowMotion;
   auto add = [&](const ShaderModule& s) { return addShader(d, s.stage, s.file, s.subs); };
   d.raygen.push_back(add(raygen));
   for (const ShaderModule& m : miss) d.miss.push_back(add(m));

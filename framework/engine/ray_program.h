@@ -30,6 +30,7 @@ struct RayProgram {
   std::vector<HitGroupShaders> hitGroups;
   std::optional<SceneHitGroups> sceneHitGroups;
   uint32_t recursionDepth = 1;
+  bool allowMotion = false;  // RtPipelineDesc::allowMotion
 
   // Every module of the program, in group order (the scene's intersection and any-hit modules last).
   std::vector<ShaderModule> shaders() const;

@@ -49,6 +49,7 @@ uint64_t accelDigest(const Scene& scene) {
     }
   }
   b.vec(scene.instances);
+  b.vec(scene.motionEnd);
   return b.digest();
 }
 

@@ -192,6 +192,7 @@ void addSphereSites(const Context& ctx, const Aabbs& boxes, std::vector<Site>& s
 
 RayOutcome traceReference(const Scene& scene, const Ray& ray) {
   validateRay(ray);
+  if (!scene.motionEnd.empty()) throw std::invalid_argument("the reference model does not trace motion instances");
   std::vector<Site> sites;
   std::vector<EdgeDoubt> edges;
   for (uint32_t i = 0; i < scene.instances.size(); ++i) {

@@ -153,6 +153,10 @@ struct Scene {
   // holding a hit object.
   bool smoke = false;
   bool extreme = false;
+  // Non-empty (one per instance): a motion TLAS (VK_NV_ray_tracing_motion_blur), instance i a matrix motion
+  // instance whose transform goes from instances[i].transform at time 0 to motionEnd[i] at time 1. The
+  // reference model does not trace such scenes (it throws); only the row scene's motion variant uses it.
+  std::vector<Transform> motionEnd;
 };
 
 // Whether some ray of the scene carries SkipTrianglesKHR or SkipAABBsKHR: a pipeline trace of it needs

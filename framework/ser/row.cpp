@@ -24,6 +24,7 @@ Scene rowScene(RowGeometry geometry) {
   in.transform = Transform::translation({kRowShift, 0, 0});
   in.flags = kInstanceCullDisable;
   s.instances.push_back(in);
+  if (geometry == RowGeometry::MovingTriangles) s.motionEnd = {Transform::translation({kRowShift + kRowMotionShift, 0, 0})};
   s.hitGroups.push_back({});
   for (uint32_t i = 0; i < kRowRays; ++i) {
     Ray r;
@@ -43,6 +44,7 @@ RayProgram RowPipeline::program() const {
   p.hitGroups = {HitGroupShaders{closestHit, anyHit, intersection}};
   if (secondClosestHit) p.hitGroups.push_back(HitGroupShaders{*secondClosestHit, {}, {}});
   p.recursionDepth = recursionDepth;
+  p.allowMotion = allowMotion;
   return p;
 }
 

@@ -26,11 +26,14 @@ class Session;
 inline constexpr uint32_t kRowPrimitives = 16, kRowRays = 18, kRowWords = 32, kRowControlWords = 8;
 inline constexpr float kRowShift = 64;
 inline constexpr float kRowGeometryShiftZ = 1;  // RowGeometry::TransformedTriangles
+inline constexpr float kRowMotionShift = 4;     // RowGeometry::MovingTriangles
 
 // TransformedTriangles: the opaque triangles with a geometry transform
 // (transformData: a translation by kRowGeometryShiftZ along z, so triangle k lies at z = 3 and every ray still
 // hits its own).
-enum class RowGeometry { Boxes, OpaqueTriangles, NonOpaqueTriangles, TransformedTriangles };
+// MovingTriangles: the opaque triangles in a motion TLAS whose instance moves along x from kRowShift at time 0
+// to kRowShift + kRowMotionShift at time 1 (matrix motion).
+enum class RowGeometry { Boxes, OpaqueTriangles, NonOpaqueTriangles, TransformedTriangles, MovingTriangles };
 Scene rowScene(RowGeometry geometry);
 inline bool rowRayHits(uint32_t ray) { return ray < kRowPrimitives; }
 
@@ -42,6 +45,7 @@ struct RowPipeline {
   std::optional<ShaderModule> secondMiss;        // miss record 1
   std::optional<ShaderModule> secondClosestHit;  // hit record 1: a triangle hit group of this closest-hit alone
   uint32_t recursionDepth = 1;
+  bool allowMotion = false;  // RayProgram::allowMotion
   RayProgram program() const;
   std::vector<ShaderModule> shaders() const;  // every module (for compile-only tests)
 };

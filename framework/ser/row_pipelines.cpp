@@ -222,4 +222,25 @@ RowPipeline launchShapePipeline(Dialect d, bool hitObjectHint, bool rowSums) {
   return p;
 }
 
+const char* motionFormName(MotionForm f) {
+  switch (f) {
+    case MotionForm::TraceRay: return "trace_ray";
+    case MotionForm::RecordMiss: return "record_miss";
+    case MotionForm::TraceReorderExecute: return "trace_reorder_execute";
+    case MotionForm::TraceReorderExecuteHint: return "trace_reorder_execute_hint";
+  }
+  return "?";
+}
+
+RowPipeline motionPipeline(Dialect d, MotionForm f) {
+  RowPipeline p;
+  p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_motion.rgen",
+              {{"DIALECT", dialectMacro(d)}, {"FORM", std::to_string(static_cast<int>(f))}}};
+  p.miss = {VK_SHADER_STAGE_MISS_BIT_KHR, "ser_motion.rmiss", {{"MARKER", "0x3155"}}};
+  p.secondMiss = ShaderModule{VK_SHADER_STAGE_MISS_BIT_KHR, "ser_motion.rmiss", {{"MARKER", "0x3255"}}};
+  p.closestHit = {VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_motion.rchit", {}};
+  p.allowMotion = true;
+  return p;
+}
+
 }  // namespace ser

@@ -66,6 +66,11 @@ RowPipeline skipClosestHitPipeline(std::optional<Dialect> d);
 // 2D and 3D launches (ser.<d>.launch_shape.*): shaders/ser_launch_shape.rgen. hitObjectHint: reorderThread(h,
 // hint, 1), else reorderThread(hint, 1); rowSums: per-row sums instead of a word per invocation.
 RowPipeline launchShapePipeline(Dialect d, bool hitObjectHint, bool rowSums);
+// Motion forms at time 0.25 on RowGeometry::MovingTriangles (ser.<d>.motion.<form>): shaders/ser_motion.*.
+// NV has no fused form.
+enum class MotionForm { TraceRay, RecordMiss, TraceReorderExecute, TraceReorderExecuteHint };
+const char* motionFormName(MotionForm f);  // "trace_ray", "record_miss", "trace_reorder_execute", "..._hint"
+RowPipeline motionPipeline(Dialect d, MotionForm f);
 
 inline constexpr uint32_t kRowHitKind = 7, kRowMissMarker = 0x3155, kRowHitMarker = 0xC0DE0000;
 inline constexpr uint32_t kRowMiss2Marker = 0x3255, kRowHit2Marker = 0xC1DE0000, kIncomingPayloadAdd = 0x00100000;

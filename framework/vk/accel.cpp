@@ -83,7 +83,31 @@ SceneAccel::SceneAccel(Device& device, const Scene& scene) : device_(device) {
     vi.accelerationStructureReference = blases_.at(in.blas).address;
     instances.push_back(vi);
   }
-  inputs_.push_back(makeBuffer(device, std::span<const VkAccelerationStructureInstanceKHR>(instances), kBuildInput));
+  motion_ = !scene.motionEnd.empty();
+  if (motion_) {
+    // Matrix motion instances, 160 bytes apart (VkAccelerationStructureGeometryInstancesDataKHR: a motion TLAS
+    // reads VkAccelerationStructureMotionInstanceNV, 152 bytes, at a stride of 160).
+    struct Padded {
+      VkAccelerationStructureMotionInstanceNV instance;
+      uint8_t pad[160 - sizeof(VkAccelerationStructureMotionInstanceNV)];
+    };
+    static_assert(sizeof(Padded) == 160);
+    std::vector<Padded> motion(instances.size(), Padded{});
+    for (size_t i = 0; i < instances.size(); ++i) {
+      VkAccelerationStructureMatrixMotionInstanceNV& m = motion[i].instance.data.matrixMotionInstance;
+      motion[i].instance.type = VK_ACCELERATION_STRUCTURE_MOTION_INSTANCE_TYPE_MATRIX_MOTION_NV;
+      m.transformT0 = instances[i].transform;
+      m.transformT1 = toVk(scene.motionEnd.at(i));
+      m.instanceCustomIndex = instances[i].instanceCustomIndex;
+      m.mask = instances[i].mask;
+      m.instanceShaderBindingTableRecordOffset = instances[i].instanceShaderBindingTableRecordOffset;
+      m.flags = instances[i].flags;
+      m.accelerationStructureReference = instances[i].accelerationStructureReference;
+    }
+    inputs_.push_back(makeBuffer(device, std::span<const Padded>(motion), kBuildInput));
+  } else {
+    inputs_.push_back(makeBuffer(device, std::span<const VkAccelerationStructureInstanceKHR>(instances), kBuildInput));
+  }
   VkAccelerationStructureGeometryKHR geo{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
   geo.geometryType = VK_GEOMETRY_TYPE_INSTANCES_KHR;
   geo.geometry.instances.sType = VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_INSTANCES_DATA_KHR;
@@ -100,6 +124,8 @@ SceneAccel::Built SceneAccel::build(const std::vector<VkAccelerationStructureGeo
   // Position fetch reads the vertices back from the BLAS: allowed only where it was built for it.
   if (type == VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR && device_.features().has(Feature::PositionFetch))
     info.flags |= VK_BUILD_ACCELERATION_STRUCTURE_ALLOW_DATA_ACCESS_BIT_KHR;
+  const bool motionTlas = motion_ && type == VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR;
+  if (motionTlas) info.flags |= VK_BUILD_ACCELERATION_STRUCTURE_MOTION_BIT_NV;
   info.mode = VK_BUILD_ACCELERATION_STRUCTURE_MODE_BUILD_KHR;
   info.geometryCount = static_cast<uint32_t>(geometries.size());
   info.pGeometries = geometries.data();
@@ -114,6 +140,12 @@ SceneAccel::Built SceneAccel::build(const std::vector<VkAccelerationStructureGeo
   create.buffer = out.storage.handle();
   create.size = sizes.accelerationStructureSize;
   create.type = type;
+  VkAccelerationStructureMotionInfoNV motionInfo{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_MOTION_INFO_NV};
+  if (motionTlas) {
+    motionInfo.maxInstances = counts.at(0);
+    create.createFlags = VK_ACCELERATION_STRUCTURE_CREATE_MOTION_BIT_NV;
+    create.pNext = &motionInfo;
+  }
   SER_VK(vkCreateAccelerationStructureKHR(device_.handle(), &create, nullptr, &out.handle));
 
   Buffer scratch(device_, sizes.buildScratchSize + scratchAlignment_, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,

@@ -36,6 +36,7 @@ class SceneAccel {
   std::vector<Built> blases_;
   Built tlas_;
   VkDeviceSize scratchAlignment_ = 256;
+  bool motion_ = false;  // Scene::motionEnd: the TLAS is a motion TLAS
 };
 
 }  // namespace ser

@@ -57,6 +57,7 @@ RtPipeline::RtPipeline(Device& device, const RtPipelineDesc& desc, VkPipelineLay
   info.pGroups = groups.data();
   info.maxPipelineRayRecursionDepth = desc.maxRecursionDepth;
   info.layout = layout;
+  if (desc.allowMotion) info.flags |= VK_PIPELINE_CREATE_RAY_TRACING_ALLOW_MOTION_BIT_NV;
   VkResult r = vkCreateRayTracingPipelinesKHR(device_, VK_NULL_HANDLE, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline_);
   for (VkShaderModule m : modules) vkDestroyShaderModule(device_, m, nullptr);
   if (r != VK_SUCCESS) throwVulkanError("vkCreateRayTracingPipelinesKHR", r, __FILE__, __LINE__);

@@ -32,6 +32,7 @@ struct RtPipelineDesc {
   std::vector<HitGroupDesc> hit;
   std::vector<uint32_t> callable;
   uint32_t maxRecursionDepth = 1;
+  bool allowMotion = false;  // VK_PIPELINE_CREATE_RAY_TRACING_ALLOW_MOTION_BIT_NV: traces of motion TLASes
 
   // Adds a module and returns its index.
   uint32_t add(VkShaderStageFlagBits stage, std::vector<uint32_t> spirv) {

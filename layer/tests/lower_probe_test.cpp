@@ -195,6 +195,24 @@ TEST(LowerSuitePipelines, FromQueryPositionsAreReadFromTheQuery) {
   }
 }
 
+// The motion families' pipelines are refused at creation, naming the motion instruction (lavapipe has no motion
+// blur; DESIGN.md): never lowered into something that ignores the time.
+TEST(LowerSuitePipelines, MotionPipelinesAreRefusedNamingTheInstruction) {
+  using namespace ser;
+  for (Dialect d : {Dialect::Ext, Dialect::Nv})
+    for (MotionForm f : {MotionForm::TraceRay, MotionForm::RecordMiss, MotionForm::TraceReorderExecute,
+                         MotionForm::TraceReorderExecuteHint}) {
+      if (d == Dialect::Nv && f != MotionForm::TraceRay && f != MotionForm::RecordMiss) continue;
+      const RowPipeline p = motionPipeline(d, f);
+      try {
+        lowerPipeline(stagesOf(testutil::compileShaders(p.shaders())), kOptions);
+        ADD_FAILURE() << p.raygen.name() << " was lowered";
+      } catch (const LoweringError& e) {
+        EXPECT_NE(std::string(e.what()).find("Motion"), std::string::npos) << e.what();
+      }
+    }
+}
+
 // The core twins use no SER: the lowering hands them back unchanged.
 TEST(LowerSuitePipelines, CoreTwinsAreLeftAlone) {
   using namespace ser;

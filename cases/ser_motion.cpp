@@ -1,0 +1,63 @@
+// ser.<d>.motion.<form>: the motion forms at time 0.25 on the moving row (framework/ser/row.h,
+// RowGeometry::MovingTriangles: a motion TLAS whose one matrix-motion instance moves along x by 4 between times 0
+// and 1, so at 0.25 it is shifted by exactly 1 and row ray i hits triangle i - 1; rays 0, 16 and 17 miss):
+//   trace_ray: hitObjectTraceRayMotionEXT / NV (the CTS's motion_trace_ray and motion_get_time);
+//   record_miss: hitObjectRecordMissMotionEXT / NV with miss index 1, executed (motion_record_miss);
+//   trace_reorder_execute[_hint]: hitObjectTraceMotionReorderExecuteEXT, without and with hint 1 and 1 bit
+//     (motion_reorder_execute, motion_reorder_execute_hint; EXT only: NV has no fused form).
+// hitObjectGetCurrentTime must return 0.25 for every object (the time each was traced or recorded with), the
+// hits be the moved instance's, executing run the encoded record, and the executed shader see
+// gl_CurrentRayTimeNV 0.25 (its ray is the object's). Needs VK_NV_ray_tracing_motion_blur (SPV_EXT/NV_shader_
+// invocation_reorder: the motion instructions need SPV_NV_ray_tracing_motion_blur); NotSupported without.
+#include "framework/compare/expectations.h"
+#include "framework/core/case.h"
+#include "framework/ser/row_pipelines.h"
+
+namespace ser {
+namespace {
+
+constexpr uint32_t kQuarter = 0x3E800000u;  // 0.25f
+
+Result checkMotion(Session& s, Dialect d, MotionForm form) {
+  const FeatureSet f{Feature::RayTracingPipeline, dialectFeature(d), Feature::MotionBlur};
+  const std::vector<uint32_t> w = runRow(s, f, motionPipeline(d, form), RowGeometry::MovingTriangles, {});
+  Expectations e("ray");
+  for (uint32_t i = 0; i < kRowRays; ++i) {
+    const uint32_t* r = &w[i * kRowWords];
+    e.equalHex(i, "hitObjectGetCurrentTime", kQuarter, r[2]);
+    const bool hit = form != MotionForm::RecordMiss && i >= 1 && rowRayHits(i);
+    if (hit) {
+      e.equal(i, "state (IsHit | IsMiss << 1 | IsEmpty << 2)", kStateHit, r[0]);
+      e.equal(i, "primitive index (the instance moved by 1 at time 0.25)", i - 1, r[1]);
+      e.equal(i, "SBT record index", 0, r[4]);
+      e.equalHex(i, "execute payload (the closest-hit's marker)", kRowHitMarker | (i - 1), r[3]);
+      e.equalHex(i, "gl_CurrentRayTimeNV in the executed closest-hit", kQuarter, r[16]);
+      continue;
+    }
+    const bool recorded = form == MotionForm::RecordMiss;
+    e.equal(i, "state (IsHit | IsMiss << 1 | IsEmpty << 2)", kStateMiss, r[0]);
+    e.equal(i, "SBT record index (the miss index)", recorded ? 1 : 0, r[4]);
+    e.equalHex(i, "execute payload (the miss shader's marker)", recorded ? kRowMiss2Marker : kRowMissMarker, r[3]);
+    e.equalHex(i, "gl_CurrentRayTimeNV in the executed miss", kQuarter, r[17]);
+  }
+  return e.result();
+}
+
+std::vector<Case> motionFamily() {
+  std::vector<Case> cases;
+  for (Dialect d : {Dialect::Ext, Dialect::Nv})
+    for (MotionForm form : {MotionForm::TraceRay, MotionForm::RecordMiss, MotionForm::TraceReorderExecute,
+                            MotionForm::TraceReorderExecuteHint}) {
+      if (d == Dialect::Nv && (form == MotionForm::TraceReorderExecute || form == MotionForm::TraceReorderExecuteHint))
+        continue;
+      cases.push_back({{.dialect = d, .family = "motion", .check = motionFormName(form)},
+                       {Feature::RayTracingPipeline, dialectFeature(d), Feature::MotionBlur}, nullptr,
+                       [d, form] { return motionPipeline(d, form).shaders(); },
+                       [d, form](Session& s) { return checkMotion(s, d, form); }});
+    }
+  return cases;
+}
+
+}  // namespace
+SER_FAMILY(motionFamily);
+}  // namespace ser
