@@ -63,6 +63,56 @@ ser_run_or_exec() {
   if [ "${SER_EXEC:-}" = 1 ]; then exec "$@"; else "$@"; fi
 }
 
+# ser_env: where the build lives, "host" or the forky root's path (as recorded by setup).
+ser_env() {
+  [ -f "$SER_ENV_FILE" ] || ser_die "the suite is not built yet: run runner/setup first"
+  cat "$SER_ENV_FILE"
+}
+
+# ser_default_driver: the ICD manifest of lavapipe, the default device, as a path on this host.
+ser_default_driver() {
+  local env; env=$(ser_env)
+  if [ "$env" = host ]; then echo /usr/share/vulkan/icd.d/lvp_icd.json; else echo "$env/usr/share/vulkan/icd.d/lvp_icd.json"; fi
+}
+
+# ser_run_program BIN ARGS...: runs one of the build's programs so that every path in ARGS, and every path in
+# the environment (VK_DRIVER_FILES included), means what it means on this host. With a forky root the
+# program runs here, not chrooted, through the root's dynamic loader and libraries, as the bundle does:
+# chrooted, only the checkout would be visible and a --json /tmp/x.json would land in the root's /tmp.
+# The Vulkan loader then reads the root's layer manifests (VK_ADD_LAYER_PATH: the loader ignores it where
+# VK_LAYER_PATH is set), the emulation layer's first; SER_SELF_EXEC starts the isolating mode's
+# children the same way (/proc/self/exe is the dynamic loader).
+ser_run_program() {
+  local env; env=$(ser_env)
+  if [ "$env" = host ]; then ser_run_or_exec "$@"; return; fi
+  local loader=$env/lib64/ld-linux-x86-64.so.2
+  local libs=$env/usr/lib/x86_64-linux-gnu:$env/lib/x86_64-linux-gnu
+  [ -e "$loader" ] || ser_die "the forky root has no dynamic loader at $loader: run runner/setup again"
+  local bin=$1; shift
+  local wrapper; wrapper=$(ser_host_wrapper "$loader" "$libs" "$bin")
+  local -a envs=()
+  mapfile -d '' envs < <(ser_passthrough_env)
+  ser_run_or_exec /usr/bin/env -i PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
+    HOME="${HOME:-/root}" LANG=C.UTF-8 "${envs[@]}" \
+    VK_IMPLICIT_LAYER_PATH="${VK_IMPLICIT_LAYER_PATH:-$env/usr/share/vulkan/implicit_layer.d}" \
+    VK_ADD_LAYER_PATH="$SER_BUILD/layer${VK_ADD_LAYER_PATH:+:$VK_ADD_LAYER_PATH}:$env/usr/share/vulkan/explicit_layer.d" \
+    SER_EXPECTED_DIR="${SER_EXPECTED_DIR:-$SER_TOP/expected}" SER_SELF_EXEC="$wrapper" \
+    "$wrapper" "$@"
+}
+
+# ser_host_wrapper LOADER LIBS BIN: prints the path of a script that runs BIN through LOADER with LIBS
+# (written under build/host-exec, replaced atomically, so concurrent runs never see half a script).
+ser_host_wrapper() {
+  local dir=$SER_BUILD/host-exec out tmp
+  out=$dir/$(basename "$3")
+  mkdir -p "$dir"
+  tmp=$(mktemp "$out.XXXXXX")
+  printf '#!/bin/bash\nexec %q --library-path %q %q "$@"\n' "$1" "$2" "$3" > "$tmp"
+  chmod +x "$tmp"
+  mv -f "$tmp" "$out"
+  echo "$out"
+}
+
 # ser_in_env CMD...: runs CMD where the build lives (as recorded by setup).
 ser_in_env() {
   [ -f "$SER_ENV_FILE" ] || ser_die "the suite is not built yet: run runner/setup first"
