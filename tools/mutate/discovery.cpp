@@ -1,14 +1,11 @@
 #include "tools/mutate/discovery.h"
 
 #include <memory>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 
-#include <nlohmann/json.hpp>
-
 #include "framework/core/session.h"
-#include "framework/shader/compiler.h"
+#include "framework/shader/module.h"
 #include "runner/stop_signal.h"
 #include "tools/mutate/workers.h"
 
@@ -50,37 +47,28 @@ std::string deviceName(const std::string& validation, const std::string& device,
   return name;
 }
 
-// A job is "BEGIN END" (a slice of `selected`); a worker answers per case "case INDEX\tSTATUS\tMODULE..."
-// and "module {json}" for each module it has not sent yet.
+// A job is "BEGIN END" (a slice of `selected`); a worker answers "case INDEX\tSTATUS" per case. Which modules
+// a case uses, and their SPIR-V, come from its declaration (Case::modules), not from the run: the
+// declared-modules test holds the declarations to what the pipelines compile.
 Discovery discover(const std::vector<const Case*>& selected, unsigned jobs, unsigned timeout,
                    const std::string& validation, const std::string& device) {
   const size_t slices = jobs <= 1 ? 1 : std::min<size_t>(selected.size(), jobs * 4);
   size_t handed = 0;
-  std::map<size_t, std::pair<std::string, std::vector<std::string>>> results;  // index -> status, modules
-  std::map<std::string, std::vector<uint32_t>> modules;
+  std::map<size_t, std::string> statuses;
   runWorkers(
       {jobs, static_cast<double>(timeout)},
       [&]() -> JobRunner {
         auto vk = std::make_shared<WorkerVulkan>(validation, device);
-        auto sent = std::make_shared<std::set<std::string>>();
-        return [vk, sent, &selected](const std::string& job, std::ostream& out) {
+        return [vk, &selected](const std::string& job, std::ostream& out) {
           std::istringstream in(job);
           size_t begin = 0, end = 0;
           in >> begin >> end;
           Session session(vk->info);
-          setSpirvHook([&](std::string_view name, std::vector<uint32_t>& spirv) {
-            session.noteModule(std::string(name));
-            if (sent->insert(std::string(name)).second)
-              out << "module " << nlohmann::json{{"name", name}, {"spirv", spirv}}.dump() << "\n";
-          });
           for (size_t i = begin; i < end; ++i) {
             out << "running " << i << std::endl;
             const Result r = runCase(session, *selected[i]);
-            out << "case " << i << "\t" << statusName(r.status);
-            for (const std::string& m : session.takeUsedModules()) out << "\t" << m;
-            out << std::endl;
+            out << "case " << i << "\t" << statusName(r.status) << std::endl;
           }
-          setSpirvHook(nullptr);
         };
       },
       [&]() -> std::optional<std::string> {
@@ -94,15 +82,9 @@ Discovery discover(const std::vector<const Case*>& selected, unsigned jobs, unsi
         std::string running;
         for (std::string line; std::getline(lines, line);) {
           if (line.rfind("running ", 0) == 0) running = selected[std::stoul(line.substr(8))]->name;
-          if (line.rfind("module ", 0) == 0) {
-            const auto j = nlohmann::json::parse(line.substr(7));
-            modules.emplace(j["name"].get<std::string>(), j["spirv"].get<std::vector<uint32_t>>());
-          }
           if (line.rfind("case ", 0) != 0) continue;
-          std::vector<std::string> fields;
-          std::istringstream f(line.substr(5));
-          for (std::string field; std::getline(f, field, '\t');) fields.push_back(field);
-          results[std::stoul(fields[0])] = {fields[1], {fields.begin() + 2, fields.end()}};
+          const size_t tab = line.find('\t');
+          statuses[std::stoul(line.substr(5, tab - 5))] = line.substr(tab + 1);
         }
         if (end.death)
           throw std::runtime_error("the unmutated run died in " + running + " (wait status " +
@@ -111,16 +93,20 @@ Discovery discover(const std::vector<const Case*>& selected, unsigned jobs, unsi
       stopping);
   if (stopping()) throw std::runtime_error("stopped by signal " + std::to_string(stopSignal()) + " during discovery");
   Discovery d;
-  for (const auto& [index, result] : results) {
-    const auto& [status, used] = result;
+  for (const auto& [index, status] : statuses) {
+    const Case& c = *selected[index];
     if (status == "Pass" || status == "QualityWarning") {
-      for (const std::string& m : used) d.moduleCases[m].push_back(d.cases.size());
-      d.cases.push_back(selected[index]);
+      for (const ShaderModule& m : c.modules ? c.modules() : std::vector<ShaderModule>{}) {
+        const std::string name = m.name();
+        std::vector<size_t>& users = d.moduleCases[name];
+        if (users.empty() || users.back() != d.cases.size()) users.push_back(d.cases.size());
+        if (!d.modules.count(name)) d.modules[name] = m.compile();
+      }
+      d.cases.push_back(&c);
     } else if (status != "NotSupported") {
-      d.leftOut.push_back(selected[index]->name + " (" + status + " unmutated)");
+      d.leftOut.push_back(c.name + " (" + status + " unmutated)");
     }
   }
-  for (const auto& [name, _] : d.moduleCases) d.modules[name] = modules.at(name);
   return d;
 }
 

@@ -1,6 +1,6 @@
 // ser-mutate's workers' Vulkan, the device they see, and discovery: the selected cases run once unmutated,
-// in the workers, recording which cases pass, which modules each uses (Session::takeUsedModules, also
-// behind a shared pipeline or dispatch an earlier case of its slice made) and every module's SPIR-V.
+// in the workers, recording which cases pass; the modules each uses, and their SPIR-V, are its declared
+// ones (Case::modules), compiled here.
 #pragma once
 
 #include <map>
