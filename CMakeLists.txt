@@ -28,3 +28,7 @@ add_subdirectory(cases)
 add_subdirectory(runner)
 add_subdirectory(bench)
 add_subdirectory(tools)
+
+# What `runner/setup` builds by default, and all `runner/run` needs: the suite and the emulation layer. The
+# tests, the benchmark and the tools are built by `runner/setup --all` (runner/test) or on first use.
+add_custom_target(suite DEPENDS ser-suite VkLayer_ser_emulation)

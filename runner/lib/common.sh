@@ -113,6 +113,14 @@ ser_host_wrapper() {
   echo "$out"
 }
 
+# ser_ensure_built TARGET...: builds what runner/setup leaves out by default (tests, benchmark, tools) on
+# first use; ninja makes it a no-op once built.
+ser_ensure_built() {
+  ser_log "building $* (first use) ..."
+  ser_in_env cmake --build "$SER_BUILD" --target "$@" > "$SER_BUILD/ensure-built.log" 2>&1 ||
+    { tail -n 30 "$SER_BUILD/ensure-built.log" >&2; ser_die "building $* failed (log: $SER_BUILD/ensure-built.log)"; }
+}
+
 # ser_in_env CMD...: runs CMD where the build lives (as recorded by setup).
 ser_in_env() {
   [ -f "$SER_ENV_FILE" ] || ser_die "the suite is not built yet: run runner/setup first"
