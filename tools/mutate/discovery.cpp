@@ -6,6 +6,7 @@
 
 #include "framework/core/session.h"
 #include "framework/shader/module.h"
+#include "framework/vk/ser_emulation.h"
 #include "runner/stop_signal.h"
 #include "tools/mutate/workers.h"
 
@@ -21,7 +22,12 @@ ValidationMode validationMode(const std::string& v) {
   return v == "on" ? ValidationMode::Required : v == "off" ? ValidationMode::Off : ValidationMode::Auto;
 }
 
-std::string deviceName(const std::string& validation, const std::string& device, unsigned timeout) {
+WorkerVulkan::WorkerVulkan(const WorkerDevice& d)
+    : instance(VulkanInstance::open(validationMode(d.validation),
+                                    parseSerEmulation(d.serEmulation).value_or(SerEmulation::Off), d.selector)),
+      info(instance->select(d.selector)) {}
+
+std::string deviceName(const WorkerDevice& device, unsigned timeout) {
   std::string name, missing;
   runWorkers(
       {1, static_cast<double>(timeout)},
@@ -29,7 +35,7 @@ std::string deviceName(const std::string& validation, const std::string& device,
         std::shared_ptr<WorkerVulkan> vk;
         std::string why;
         try {
-          vk = std::make_shared<WorkerVulkan>(validation, device);
+          vk = std::make_shared<WorkerVulkan>(device);
         } catch (const NoDeviceError& e) {
           why = e.what();
         }
@@ -51,14 +57,14 @@ std::string deviceName(const std::string& validation, const std::string& device,
 // a case uses, and their SPIR-V, come from its declaration (Case::modules), not from the run: the
 // declared-modules test holds the declarations to what the pipelines compile.
 Discovery discover(const std::vector<const Case*>& selected, unsigned jobs, unsigned timeout,
-                   const std::string& validation, const std::string& device) {
+                   const WorkerDevice& device) {
   const size_t slices = jobs <= 1 ? 1 : std::min<size_t>(selected.size(), jobs * 4);
   size_t handed = 0;
   std::map<size_t, std::string> statuses;
   runWorkers(
       {jobs, static_cast<double>(timeout)},
       [&]() -> JobRunner {
-        auto vk = std::make_shared<WorkerVulkan>(validation, device);
+        auto vk = std::make_shared<WorkerVulkan>(device);
         return [vk, &selected](const std::string& job, std::ostream& out) {
           std::istringstream in(job);
           size_t begin = 0, end = 0;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,17 +16,22 @@ namespace ser::mutation {
 // --validation on|off|auto.
 ValidationMode validationMode(const std::string& v);
 
-// Each worker's Vulkan instance and the device it selected.
+// What each worker opens: --validation, --ser-emulation and --device.
+struct WorkerDevice {
+  std::string validation, serEmulation, selector;
+};
+
+// Each worker's Vulkan instance (with the SER emulation layer where --ser-emulation asks for it, as
+// ser-suite's) and the device it selected.
 struct WorkerVulkan {
-  VulkanInstance instance;
+  std::unique_ptr<VulkanInstance> instance;
   const DeviceInfo& info;
-  WorkerVulkan(const std::string& validation, const std::string& device)
-      : instance(validationMode(validation)), info(instance.select(device)) {}
+  explicit WorkerVulkan(const WorkerDevice& d);
 };
 
 // The name of the device a worker selects, from one worker (the parent makes no Vulkan instance). Throws
 // NoDeviceError when there is none.
-std::string deviceName(const std::string& validation, const std::string& device, unsigned timeout);
+std::string deviceName(const WorkerDevice& device, unsigned timeout);
 
 // What discovery found: the cases that pass unmutated, the modules each uses, every module's SPIR-V.
 struct Discovery {
@@ -38,6 +44,6 @@ struct Discovery {
 // Runs `selected` in `jobs` workers (slices of the list). Throws when a case ends its worker (the unmutated
 // run must not crash) or when a SIGTERM or SIGINT (runner/stop_signal.h) stops it before the end.
 Discovery discover(const std::vector<const Case*>& selected, unsigned jobs, unsigned timeout,
-                   const std::string& validation, const std::string& device);
+                   const WorkerDevice& device);
 
 }  // namespace ser::mutation

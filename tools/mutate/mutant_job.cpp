@@ -29,8 +29,8 @@ std::string mutantJob(size_t index, const Mutant& m, const Discovery& d, const s
 
 size_t mutantIndex(const JobEnd& end) { return std::stoul(end.job.substr(0, end.job.find('\t'))); }
 
-JobRunner mutantRunner(const Discovery& d, const std::string& validation, const std::string& device, bool keepGoing) {
-  auto vk = std::make_shared<WorkerVulkan>(validation, device);
+JobRunner mutantRunner(const Discovery& d, const WorkerDevice& device, bool keepGoing) {
+  auto vk = std::make_shared<WorkerVulkan>(device);
   return [vk, &d, keepGoing](const std::string& job, std::ostream& out) {
     std::vector<std::string> field;
     std::istringstream fields(job);

@@ -23,7 +23,7 @@ size_t mutantIndex(const JobEnd& end);
 
 // The worker's side (makes its Vulkan instance): runs the job's cases until one kills the mutant, or all
 // of them with `keepGoing`.
-JobRunner mutantRunner(const Discovery& d, const std::string& validation, const std::string& device, bool keepGoing);
+JobRunner mutantRunner(const Discovery& d, const WorkerDevice& device, bool keepGoing);
 
 // The parent's side: m's outcome from the job's end. Killed: the first case that failed, or the case
 // running when the worker died (Crash) or was killed for the time (Timeout); survived: the mutated module

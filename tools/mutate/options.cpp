@@ -48,6 +48,10 @@ std::optional<int> parseOptions(int argc, char** argv, Options& o) {
                  "operators, as FAMILY:NAME patterns, comma-separated, e.g. 'builtin.*', 'execute.*', 'float.ulp:4ulp' "
                  "(default *; mutator.h lists them)");
   app.add_option("--device", o.device, "physical device: index or substring of its name (default: the first)");
+  app.add_option("--ser-emulation", o.serEmulation,
+                 "VK_LAYER_SER_emulation: off (default: SER cases run only where the driver has SER), auto (on lavapipe, "
+                 "as ser-suite's default), on (native SER hidden)")
+      ->check(CLI::IsMember({"off", "auto", "on"}));
   app.add_option("--validation", o.validation, "Khronos validation layer: on, off (default), auto")
       ->check(CLI::IsMember({"on", "off", "auto"}));
   app.add_option("--json", o.json, "write every mutant and the scores to FILE")->type_name("FILE");

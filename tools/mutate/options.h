@@ -15,7 +15,7 @@ struct Options {
   bool tierGiven = false;
   std::string filter, modules, operators = "*";
   std::vector<std::string> caselists;
-  std::string device, validation = "off";
+  std::string device, validation = "off", serEmulation = "off";
   std::string json, equivalentFile;
   std::vector<std::string> rescoreFiles;
   bool list = false, expectKilled = false, keepGoing = false;

@@ -45,6 +45,7 @@ int reportRun(const Options& o, const RunRecord& r, const Equivalents& equivalen
   if (!o.json.empty()) {
     nlohmann::json j = scoresJson(r.mutants, scores, equivalent);
     j["device"] = r.device;
+    j["ser_emulation"] = o.serEmulation;
     j["tier"] = tierName(r.tier);
     j["filter"] = o.filter;
     j["modules"] = o.modules;

@@ -47,10 +47,11 @@ double RunRecord::seconds() const {
 }
 
 std::optional<int> runMutants(const Options& o, const std::vector<const Case*>& selected, RunRecord& record) {
-  record.device = deviceName(o.validation, o.device, o.timeout);
+  const WorkerDevice device{o.validation, o.serEmulation, o.device};
+  record.device = deviceName(device, o.timeout);
 
-  const Discovery d = discover(selected, o.jobs, o.timeout, o.validation, o.device);
-  std::cout << "ser-mutate on " << record.device << ", tier " << tierName(record.tier) << ", cases '" << o.filter
+  const Discovery d = discover(selected, o.jobs, o.timeout, device);
+  std::cout << "ser-mutate on " << record.device << (o.serEmulation == "off" ? "" : ", SER emulation " + o.serEmulation) << ", tier " << tierName(record.tier) << ", cases '" << o.filter
             << "', modules '" << o.modules << "', " << o.jobs << " worker(s)\n";
   for (const std::string& c : d.leftOut) std::cout << "  left out: " << c << "\n";
   std::cout << d.cases.size() << " cases pass unmutated, using " << d.modules.size() << " modules (discovery "
@@ -85,7 +86,7 @@ std::optional<int> runMutants(const Options& o, const std::vector<const Case*>& 
     std::cout.flush();
   };
   // Workers are forked before the mutants are handed out: a job names its mutant in full.
-  const auto makeRunner = [&] { return mutantRunner(d, o.validation, o.device, o.keepGoing); };
+  const auto makeRunner = [&] { return mutantRunner(d, device, o.keepGoing); };
   bool stoppedEarly = false;  // by --max-mutants or --seconds: a sample
   runWorkers(
       {o.jobs, static_cast<double>(o.timeout)}, makeRunner,
