@@ -27,6 +27,14 @@ add_test(NAME mutation/scene_capture_smoke
 set_tests_properties(mutation/scene_capture_smoke PROPERTIES TIMEOUT 300
   ENVIRONMENT "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json")
 
+# Hit-object modules mutated on lavapipe through the emulation layer (--ser-emulation auto): a random sample
+# of 12 mutants of the NV probe, each killed by a smoke case or equivalent under the NV rules. About 7 s.
+add_test(NAME mutation/emulated_probe_sample
+  COMMAND ser-mutate --tier smoke --filter "ser.nv.trace.*" --modules "*ser_probe*" --ser-emulation auto --jobs 2
+    --max-mutants 12 --expect-all-killed --equivalent ${CMAKE_CURRENT_SOURCE_DIR}/nv_equivalents.txt)
+set_tests_properties(mutation/emulated_probe_sample PROPERTIES TIMEOUT 300
+  ENVIRONMENT "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json")
+
 # The case selection and the exit statuses, shared with ser-suite.
 add_test(NAME mutation/selection COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/selection_test.sh $<TARGET_FILE:ser-mutate>)
 set_tests_properties(mutation/selection PROPERTIES TIMEOUT 120
