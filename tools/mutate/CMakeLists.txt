@@ -27,12 +27,12 @@ add_test(NAME mutation/scene_capture_smoke
 set_tests_properties(mutation/scene_capture_smoke PROPERTIES TIMEOUT 300
   ENVIRONMENT "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json")
 
-# Hit-object modules mutated on lavapipe through the emulation layer (--ser-emulation auto): a random sample
-# of 12 mutants of the NV probe, each killed by a smoke case or equivalent under the NV rules. About 7 s.
-add_test(NAME mutation/emulated_probe_sample
-  COMMAND ser-mutate --tier smoke --filter "ser.nv.trace.*" --modules "*ser_probe*" --ser-emulation auto --jobs 2
-    --max-mutants 12 --expect-all-killed --equivalent ${CMAKE_CURRENT_SOURCE_DIR}/nv_equivalents.txt)
-set_tests_properties(mutation/emulated_probe_sample PROPERTIES TIMEOUT 300
+# Hit-object modules mutated on lavapipe through the emulation layer (--ser-emulation auto): every getter and
+# execute mutant of the NV probe's ray generation modules (58) must be killed by a smoke case. About 30 s.
+add_test(NAME mutation/emulated_probe_getters
+  COMMAND ser-mutate --tier smoke --filter "ser.nv.trace.*" --modules "*ser_probe.rgen*" --operators "getter.*,execute.*"
+    --ser-emulation auto --jobs 2 --expect-all-killed --equivalent ${CMAKE_CURRENT_SOURCE_DIR}/nv_equivalents.txt)
+set_tests_properties(mutation/emulated_probe_getters PROPERTIES TIMEOUT 300
   ENVIRONMENT "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json")
 
 # The case selection and the exit statuses, shared with ser-suite.
