@@ -32,15 +32,22 @@ constexpr uint32_t kShapeBits = 8;
 
 struct StateType {
   const char* name;
-  uint32_t first, count;  // words of ser_reorder.rgen's state
+  uint32_t first, count;  // words of ser_reorder.rgen's state (shaders/ser_reorder.h)
   bool wide;
 };
 constexpr StateType kTypes[] = {
-    {"bool", 0, 1, false},          {"int", 1, 1, false},   {"uint", 2, 1, false},
-    {"float", 3, 1, false},         {"vec4", 4, 4, false},  {"ivec3", 8, 3, false},
-    {"mat4", 11, 16, false},        {"array_dynamic_index", 27, 2, false},
-    {"struct", 29, 4, false},       {"launch_id_and_size", 33, 2, false},
-    {"int64", 35, 2, true},         {"float64", 37, 2, true},
+    {"bool", kWordBool, 1, false},
+    {"int", kWordInt, 1, false},
+    {"uint", kWordUint, 1, false},
+    {"float", kWordFloat, 1, false},
+    {"vec4", kWordVec4, 4, false},
+    {"ivec3", kWordIvec3, 3, false},
+    {"mat4", kWordMat4, 16, false},
+    {"array_dynamic_index", kWordArray, 2, false},
+    {"struct", kWordStruct, 4, false},
+    {"launch_id_and_size", kWordLaunch, 2, false},
+    {"int64", kWordInt64, 2, true},
+    {"float64", kWordFloat64, 2, true},
 };
 
 using Check = std::function<void(const ReorderResult&, Expectations&)>;
@@ -88,7 +95,7 @@ void checkSubgroup(const ReorderResult& r, Expectations& e, bool bounds) {
 }
 
 void checkAll(const ReorderResult& r, Expectations& e, ReorderShape shape, bool wide) {
-  checkState(r, e, 0, wide ? kStateWords : 35);
+  checkState(r, e, 0, wide ? kStateWords : kNarrowStateWords);
   checkSideEffects(r, e, true);
   checkSideEffects(r, e, false);
   checkSubgroup(r, e, false);

@@ -5,18 +5,12 @@
 #include "framework/compare/expectations.h"
 #include "framework/core/case.h"
 #include "framework/engine/ray_dispatch.h"
+#include "shaders/smoke.h"
 
 namespace ser {
 namespace {
 
-struct SmokeOutput {  // shaders/smoke.glsl
-  uint32_t hit;
-  float t;
-  uint32_t primitiveId;
-  uint32_t missIndex;
-  float barycentrics[2];
-};
-static_assert(sizeof(SmokeOutput) == 24);
+static_assert(sizeof(SmokeOutput) == 24);  // shaders/smoke.h
 
 // The triangle (0,0,2) (1,0,2) (0,1,2); rays start on z = 0 and go along +z. A ray from (x, y, 0) hits
 // when x > 0, y > 0, x + y < 1, at t = 2 with barycentrics (u, v) = (x, y): the point is

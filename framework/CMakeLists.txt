@@ -34,6 +34,8 @@ file(GLOB SER_FRAMEWORK_TESTS CONFIGURE_DEPENDS tests/*.cpp)
 if(SER_FRAMEWORK_TESTS)
   add_executable(framework_tests ${SER_FRAMEWORK_TESTS})
   target_link_libraries(framework_tests PRIVATE ser_framework GTest::gtest_main)
+  # The source tree, for the tests that read it (comment_paths_test.cpp).
+  target_compile_definitions(framework_tests PRIVATE SER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(framework_tests TEST_PREFIX "framework/" DISCOVERY_MODE PRE_TEST
     PROPERTIES ENVIRONMENT "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.json")
 endif()

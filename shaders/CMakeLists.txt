@@ -1,7 +1,8 @@
-# The GLSL templates are compiled into the binary, so a bundle needs no shader files beside it.
+# The GLSL templates and the headers shared with C++ (cpp_glsl.h) are compiled into the binary, so a bundle
+# needs no shader files beside it.
 file(GLOB SER_SHADER_FILES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/*.glsl ${CMAKE_CURRENT_SOURCE_DIR}/*.rgen ${CMAKE_CURRENT_SOURCE_DIR}/*.rchit
-  ${CMAKE_CURRENT_SOURCE_DIR}/*.rmiss ${CMAKE_CURRENT_SOURCE_DIR}/*.rahit ${CMAKE_CURRENT_SOURCE_DIR}/*.rint
+  ${CMAKE_CURRENT_SOURCE_DIR}/*.glsl ${CMAKE_CURRENT_SOURCE_DIR}/*.h ${CMAKE_CURRENT_SOURCE_DIR}/*.rgen
+  ${CMAKE_CURRENT_SOURCE_DIR}/*.rchit ${CMAKE_CURRENT_SOURCE_DIR}/*.rmiss ${CMAKE_CURRENT_SOURCE_DIR}/*.rahit ${CMAKE_CURRENT_SOURCE_DIR}/*.rint
   ${CMAKE_CURRENT_SOURCE_DIR}/*.rcall)
 string(REPLACE ";" "|" SER_SHADER_LIST "${SER_SHADER_FILES}")  # a list cannot cross the command line
 set(SER_EMBEDDED ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)

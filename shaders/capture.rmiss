@@ -3,7 +3,7 @@
 #extension GL_EXT_scalar_block_layout : require
 #extension GL_GOOGLE_include_directive : require
 #define CAPTURE_MISS
-#include "capture.glsl"
+#include "capture.h"
 #include "capture_builtins.glsl"
 
 layout(location = 0) rayPayloadInEXT CaptureRecord payload;

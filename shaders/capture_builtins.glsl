@@ -1,10 +1,10 @@
-// Every closest-hit / miss built-in of the current invocation as a CaptureRecord (capture.glsl).
+// Every closest-hit / miss built-in of the current invocation as a CaptureRecord (capture.h).
 // `recordId` is the id stored in the shader's SBT record. A miss shader defines CAPTURE_MISS first.
 
 #ifndef CAPTURE_MISS
 CaptureRecord capturedHit(uint recordId, vec4 attributes) {
   CaptureRecord r;
-  r.shader = 1u;
+  r.shader = kCaptureHit;
   r.shaderRecord = recordId;
   r.instanceId = uint(gl_InstanceID);
   r.instanceCustomIndex = uint(gl_InstanceCustomIndexEXT);
@@ -27,7 +27,7 @@ CaptureRecord capturedHit(uint recordId, vec4 attributes) {
 #else
 CaptureRecord capturedMiss(uint recordId) {
   CaptureRecord r;
-  r.shader = 2u;
+  r.shader = kCaptureMiss;
   r.shaderRecord = recordId;
   r.instanceId = 0u;
   r.instanceCustomIndex = 0u;

@@ -1,5 +1,5 @@
 // One traceRayEXT call's arguments; mirrors ser::Ray (framework/scene/scene.h), scalar layout,
-// checked by static_assert in framework/vk/shader_layout.h.
+// checked against it in framework/tests/shader_layout_test.cpp.
 struct RayInput {
   vec3 origin;
   float tMin;

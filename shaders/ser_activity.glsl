@@ -18,7 +18,7 @@ struct ActivityPayload {
   uint value;  // what it computed
 };
 
-#include "pcg_hash.glsl"
+#include "pcg_hash.h"
 
 uint materialOf(uint instance) { return pcgHash(instance ^ 0xA5A5u) % kMaterials; }
 

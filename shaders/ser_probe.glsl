@@ -1,6 +1,6 @@
-// The hit-object probe shared by every stage of the SER probe pipeline: make a hit object for ray i as the
-// construction code (CONSTRUCT point below) says, write everything its getters return (HitObjectRecord, mirrored in
-// framework/ser/probe.h), then execute it; the executed closest-hit or miss writes a CaptureRecord.
+// The hit-object probe shared by every stage of the SER probe pipeline: make a hit object for ray i as
+// CONSTRUCT says (ser_probe_ray.glsl), write everything its getters return (HitObjectRecord, ser_probe.h),
+// then execute it; the executed closest-hit or miss writes a CaptureRecord (capture.h).
 //
 // Bindings: 0 TLAS, 1 rays, 2 execution records, 3-4 sphere boxes (intersection_sphere.rint),
 // 5 hit-object records, 6 hit inputs (what record-hit encodes), 7 reorder control.
@@ -10,61 +10,28 @@
 // otherwise, since no case could see them.
 //
 // The including shader defines PROBE_HERE to 1 in the one stage that probes. The others see only the
-// records: they use no SER at all (and glslang 16.6 emits an unused hitObjectAttribute variable without
-// the SER capability, which spirv-val rightly rejects).
+// records: they use no SER at all (glslang emits an unused hitObjectAttribute variable without the SER
+// capability, which spirv-val rejects: README, "Driver and compiler issues found").
 #extension GL_EXT_buffer_reference : require
 #extension GL_EXT_buffer_reference_uvec2 : require
 #include "ray_input.glsl"
-#include "capture.glsl"
+#include "capture.h"
+#include "ser_probe.h"
+#include "hint_kind.h"
+// The probe's variant (framework/ser/probe.cpp, ProbeKey): how the object is made, reordered and executed.
+#define CONSTRUCT_${CONSTRUCT}
+#define REORDER_${REORDER}
 #if PROBE_HERE
-${PROBE_EXTENSIONS}
+#if defined(CONSTRUCT_record_from_query) || defined(CONSTRUCT_record_from_query_hit_kind)
+#extension GL_EXT_ray_query : require
+#endif
 #include "ser_dialect.glsl"
 #endif
 
-struct HitObjectRecord {
-  uint probed;        // 1 once the probe ran for this ray
-  uint state;         // bit 0 IsHit, bit 1 IsMiss, bit 2 IsEmpty
-  uint instanceId;
-  uint instanceCustomIndex;
-  uint geometryIndex;
-  uint primitiveIndex;
-  uint hitKind;
-  uint sbtRecordIndex;
-  uint rayFlags;
-  uint shaderRecordId;  // first word of the SBT record, read through the shader record buffer handle
-  float tMin;
-  float tMax;
-  vec3 worldOrigin;
-  vec3 worldDirection;
-  vec3 objectOrigin;
-  vec3 objectDirection;
-  mat4x3 objectToWorld;
-  mat4x3 worldToObject;
-  vec4 attributes;
-  uint payloadMarker;  // the execute payload's marker and tail after the execute
-  uint payloadTail;
-  uint secondState;     // a second hit object kept live across the reorder (ProbeReorder::TwoObjects)
-  uint secondSbtIndex;
-  uvec4 livePayloads;   // trace and execute payload words kept live across a reorder (ProbeReorder::BothPayloads)
-};
-
-// What record-hit encodes for a ray: the reference model's hit.
-struct HitInput {
-  int instanceId;
-  int primitiveId;
-  int geometryIndex;
-  uint hitKind;
-  uint sbtRecordIndex;
-  uint valid;
-  float t;
-  float pad;
-  vec4 attributes;
-};
-
 struct ProbePayload {
   uint mode;    // PROBE: the shader receiving it runs the probe; CAPTURE: it records the execution
-  uint marker;  // written by the executed shader: 0xC0DE0000 | its record id
-  uint tail;    // written by the executed shader: 0x7A110000 | its record id
+  uint marker;  // written by the executed shader: kPayloadMarker | its record id
+  uint tail;    // written by the executed shader: kPayloadTail | its record id
 };
 // A payload of another type and size, for executing with a payload unlike the trace's (same fields, other
 // offsets, so a driver that mixes the two up writes the wrong words).
@@ -75,15 +42,19 @@ struct WidePayload {
   uvec3 pad;
   uint tail;
 };
-// The execute payload's type and location (framework/ser/probe.cpp: ProbeKey::otherPayload).
-#define ExecPayload ${EXEC_PAYLOAD}
-#define EXEC_LOCATION ${EXEC_LOCATION}
+// The execute payload's type and location (ProbeKey::otherPayload).
+#if ${OTHER_PAYLOAD}
+#define ExecPayload WidePayload
+#define EXEC_LOCATION 4
+#else
+#define ExecPayload ProbePayload
+#define EXEC_LOCATION 2
+#endif
 // Probe ${PROBE_KEY}.
 #define PROBE_HITS ${PROBE_HITS}
 #define PROBE_MISSES ${PROBE_MISSES}
-// The tail the executed shader leaves: set once; a second execution of one object (a driver running an
-// execute twice) leaves 0xD0D0D0D0 instead, which no check accepts.
-uint executedTail(uint before, uint recordId) { return before == 0u ? 0x7A110000u | recordId : 0xD0D0D0D0u; }
+// The tail the executed shader leaves: set once; a second execution of one object leaves kPayloadTailTwice.
+uint executedTail(uint before, uint recordId) { return before == 0u ? kPayloadTail | recordId : kPayloadTailTwice; }
 const uint PROBE = 1u;
 const uint CAPTURE = 2u;
 
@@ -115,7 +86,7 @@ bool isTriangleKind(uint kind) { return kind == 0xFEu || kind == 0xFFu; }
 void recordGetters(uint i, HitObject h) {
   HitObjectRecord p;
   p.probed = 1u;
-  p.state = (hoIsHit(h) ? 1u : 0u) | (hoIsMiss(h) ? 2u : 0u) | (hoIsEmpty(h) ? 4u : 0u);
+  p.state = (hoIsHit(h) ? kStateHit : 0u) | (hoIsMiss(h) ? kStateMiss : 0u) | (hoIsEmpty(h) ? kStateEmpty : 0u);
   p.instanceId = 0u; p.instanceCustomIndex = 0u; p.geometryIndex = 0u; p.primitiveIndex = 0u; p.hitKind = 0u;
   p.sbtRecordIndex = 0u; p.rayFlags = 0u; p.shaderRecordId = 0u; p.tMin = 0.0; p.tMax = 0.0;
   p.secondState = 0u; p.secondSbtIndex = 0u; p.livePayloads = uvec4(0u);
@@ -159,41 +130,22 @@ void recordGetters(uint i, HitObject h) {
   probes[i] = p;
 }
 
-#include "pcg_hash.glsl"
-
-// The coherence hint of a hinted reorder (ProbeHint): fixed patterns, or what the hit object hit.
+// The coherence hint of a hinted reorder (hint_kind.h): fixed patterns, or what the hit object hit.
 uint hintFor(uint i, HitObject h) {
   switch (hintKind) {
-    case 0u: return 0u;
-    case 1u: return 0xFFFFFFFFu;
-    case 2u: return reorderBits >= 32u ? 0u : (0xFFFFFFFFu << reorderBits);
-    case 3u: return 0x5A5A5A5Au;
-    case 4u: return pcgHash(i);
-    case 5u: return hoIsHit(h) ? uint(hoGetInstanceId(h)) : 0xFFu;
-    case 6u: return hoIsHit(h) ? uint(hoGetGeometryIndex(h)) : 0xFFu;
-    default: return hoIsHit(h) || hoIsMiss(h) ? hoGetSbtRecordIndex(h) : 0xFFu;
+    case kHintZero: return 0u;
+    case kHintAllOnes: return 0xFFFFFFFFu;
+    case kHintAboveBits: return reorderBits >= 32u ? 0u : (0xFFFFFFFFu << reorderBits);
+    case kHintUniform: return 0x5A5A5A5Au;
+    case kHintPerLane: return pcgHash(i);
+    case kHintInstanceId: return hoIsHit(h) ? uint(hoGetInstanceId(h)) : 0xFFu;
+    case kHintGeometryIndex: return hoIsHit(h) ? uint(hoGetGeometryIndex(h)) : 0xFFu;
+    default: return hoIsHit(h) || hoIsMiss(h) ? hoGetSbtRecordIndex(h) : 0xFFu;  // kHintSbtRecord
   }
 }
 
-// Makes the hit object for ray i, optionally reorders, records its getters and executes it with a payload
-// that tells the executed shader to capture.
 layout(location = EXEC_LOCATION) rayPayloadEXT ExecPayload executePayload;
 layout(location = 3) rayPayloadEXT ProbePayload tracePayload;
 
-void probeRay(uint i) {
-  const RayInput r = rays[i];
-  const HitInput hit = hitInputs[i];
-  HitObject h;
-  hoRecordEmpty(h);
-  executePayload.mode = CAPTURE;
-  executePayload.marker = 0u;
-  executePayload.tail = 0u;
-  ${CONSTRUCT}
-  ${REORDER}
-  recordGetters(i, h);
-  ${EXECUTE}
-  // What the executed shader left in the payload (nothing for an empty object).
-  probes[i].payloadMarker = executePayload.marker;
-  probes[i].payloadTail = executePayload.tail;
-}
+#include "ser_probe_ray.glsl"
 #endif  // PROBE_HERE

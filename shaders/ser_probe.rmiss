@@ -21,7 +21,7 @@ void main() {
 #if PROBE_MISSES  // only an executed miss reaches this shader in capture mode
   else {
     executions[i] = capturedMiss(recordId);
-    payload.marker = 0xC0DE0000u | recordId;
+    payload.marker = kPayloadMarker | recordId;
     payload.tail = executedTail(payload.tail, recordId);
   }
 #endif

@@ -23,7 +23,7 @@ void main() {
 #if PROBE_HITS  // only an executed hit reaches this shader in capture mode
   else {
     executions[i] = capturedHit(recordId, vec4(attribs, 0.0));
-    payload.marker = 0xC0DE0000u | recordId;
+    payload.marker = kPayloadMarker | recordId;
     payload.tail = executedTail(payload.tail, recordId);
   }
 #endif

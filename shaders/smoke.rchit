@@ -1,7 +1,7 @@
 #version 460
 #extension GL_EXT_ray_tracing : require
 #extension GL_GOOGLE_include_directive : require
-#include "smoke.glsl"
+#include "smoke.h"
 
 layout(location = 0) rayPayloadInEXT SmokeOutput payload;
 hitAttributeEXT vec2 barycentrics;

@@ -50,13 +50,10 @@ HitRecord toHitRecord(const CaptureRecord& r, bool proceduralAttributes) {
   h.hitKind = r.hitKind;
   h.sbtRecordIndex = r.shaderRecord;
   h.triangle = !proceduralAttributes;
-  h.objectOrigin = {r.objectOrigin[0], r.objectOrigin[1], r.objectOrigin[2]};
-  h.objectDirection = {r.objectDirection[0], r.objectDirection[1], r.objectDirection[2]};
-  for (int c = 0; c < 4; ++c)
-    for (int k = 0; k < 3; ++k) {
-      h.objectToWorld[c][k] = r.objectToWorld[c][k];
-      h.worldToObject[c][k] = r.worldToObject[c][k];
-    }
+  h.objectOrigin = glm::dvec3(r.objectOrigin);
+  h.objectDirection = glm::dvec3(r.objectDirection);
+  h.objectToWorld = glm::dmat4x3(r.objectToWorld);
+  h.worldToObject = glm::dmat4x3(r.worldToObject);
   h.attributeCount = proceduralAttributes ? 3 : 2;
   for (uint32_t i = 0; i < h.attributeCount; ++i) h.attributes[i] = r.attributes[i];
   return h;

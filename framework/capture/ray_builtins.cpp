@@ -8,11 +8,12 @@ void checkRayBuiltins(Expectations& expect, size_t i, const Ray& ray, const Capt
                       std::optional<uint32_t> flags, float missTMax) {
   if (flags) expect.equalHex(i, "gl_IncomingRayFlagsEXT", *flags, r.rayFlags);
   expect.bitExact(i, "gl_RayTminEXT", ray.tMin, r.tMin);
-  const float* want[2] = {&ray.origin.x, &ray.direction.x};
-  const float* got[2] = {r.worldOrigin, r.worldDirection};
+  const glm::vec3* want[2] = {&ray.origin, &ray.direction};
+  const glm::vec3* got[2] = {&r.worldOrigin, &r.worldDirection};
   const char* names[2] = {"gl_WorldRayOriginEXT", "gl_WorldRayDirectionEXT"};
   for (int v = 0; v < 2; ++v)
-    for (int k = 0; k < 3; ++k) expect.bitExact(i, std::string(names[v]) + "[" + std::to_string(k) + "]", want[v][k], got[v][k]);
+    for (int k = 0; k < 3; ++k)
+      expect.bitExact(i, std::string(names[v]) + "[" + std::to_string(k) + "]", (*want[v])[k], (*got[v])[k]);
   expect.bitExact(i, "gl_RayTmaxEXT", r.shader == kCaptureHit ? r.t : missTMax, r.tMax);
 }
 

@@ -27,8 +27,8 @@ SbtDesc sceneSbt(const Scene& scene);
 // shaders/intersection_sphere.rint: table[0] = instance count n, table[1 + instance] = first geometry of
 // its BLAS, table[1 + n + geometry] = first box of that geometry in `boxes` (filled here).
 std::vector<uint32_t> boxTable(const Scene& scene, std::vector<Aabb>& boxes);
-// The scene's inputs at the bindings every scene program shares (shaders/capture.glsl): 1 rays, 3 the box
-// table, 4 the boxes.
+// The scene's inputs at the bindings every scene program shares (shaders/capture.rgen, ser_probe.glsl):
+// 1 rays, 3 the box table, 4 the boxes.
 std::vector<BufferSpec> sceneInputs(const Scene& scene);
 
 }  // namespace ser

@@ -43,7 +43,7 @@ static_assert(kActivityMissKey < (1u << kActivityHintBits));
 enum ActivityWord : uint32_t { kActKey = 0, kActSubgroup = 1, kActLane = 2, kActLanes = 3, kActDistinct = 4,
                                kActAfter = 5, kActExecutedKey = 10, kActDone = 11, kActBeforeTrace = 12 };
 
-// The CPU mirror of ser_activity.glsl (its hash is pcgHash, framework/ser/probe.h).
+// The CPU mirror of ser_activity.glsl (its hash is pcgHash, shaders/pcg_hash.h).
 uint32_t activityMaterial(uint32_t instance);
 // The key ray i carries: its target instance's material, or kActivityMissKey for a miss ray.
 uint32_t activityExpectedKey(uint32_t ray);

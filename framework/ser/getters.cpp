@@ -11,14 +11,14 @@ namespace ser {
 namespace {
 
 // Values the implementation only passes through (ray arguments) must come back bit-exact.
-void exact3(Expectations& e, size_t i, const char* field, const glm::vec3& want, const float* got) {
+void exact3(Expectations& e, size_t i, const char* field, const glm::vec3& want, const glm::vec3& got) {
   for (int k = 0; k < 3; ++k) e.bitExact(i, std::string(field) + "[" + std::to_string(k) + "]", want[k], got[k]);
 }
 
 double maxNorm(const glm::dvec3& v) { return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}); }
 
 // Error statistics use the field's magnitude scale (error_stats.h): the max norm of the vector or column.
-void near3(Expectations& e, ErrorStats& s, size_t i, const char* field, const glm::dvec3& want, const float* got,
+void near3(Expectations& e, ErrorStats& s, size_t i, const char* field, const glm::dvec3& want, const glm::vec3& got,
            const glm::dvec3& tol) {
   for (int k = 0; k < 3; ++k) {
     e.near(i, std::string(field) + "[" + std::to_string(k) + "]", want[k], got[k], tol[k]);
@@ -27,7 +27,7 @@ void near3(Expectations& e, ErrorStats& s, size_t i, const char* field, const gl
 }
 
 void nearMatrix(Expectations& e, ErrorStats& s, size_t i, const char* field, const glm::dmat4x3& want,
-                const float (*got)[3], const glm::dmat4x3& tol) {
+                const glm::mat4x3& got, const glm::dmat4x3& tol) {
   for (int c = 0; c < 4; ++c)
     for (int k = 0; k < 3; ++k) {
       e.near(i, std::string(field) + "[" + std::to_string(c) + "][" + std::to_string(k) + "]", want[c][k], got[c][k],

@@ -12,6 +12,8 @@
 #include "framework/scene/scene.h"
 #include "framework/shader/module.h"
 #include "framework/vk/features.h"
+#include "shaders/hint_kind.h"
+#include "shaders/ser_probe.h"
 
 #include <volk.h>
 
@@ -63,8 +65,17 @@ const char* probeReorderName(ProbeReorder r);  // "thread", "thread_hint", "reor
 bool probeReorderExists(Dialect d, ProbeReorder r);
 bool probeReorderHasHint(ProbeReorder r);
 
-// The hint given to a hinted reorder: the five of reorder.h plus three derived from the hit.
-enum class ProbeHint : uint32_t { Zero, AllOnes, AboveBits, Uniform, PerLane, InstanceId, GeometryIndex, SbtRecord };
+// The hint given to a hinted reorder (shaders/hint_kind.h): the five of reorder.h plus three derived from the hit.
+enum class ProbeHint : uint32_t {
+  Zero = kHintZero,
+  AllOnes = kHintAllOnes,
+  AboveBits = kHintAboveBits,
+  Uniform = kHintUniform,
+  PerLane = kHintPerLane,
+  InstanceId = kHintInstanceId,
+  GeometryIndex = kHintGeometryIndex,
+  SbtRecord = kHintSbtRecord,
+};
 const char* probeHintName(ProbeHint h);
 // Whether the hint is taken from what the hit object hit (instance, geometry, SBT record).
 bool hintFromHit(ProbeHint h);
@@ -78,63 +89,8 @@ struct ProbeKey {
   std::string name() const;  // "nv.trace.raygen", "ext.trace.raygen.reorder_execute"
 };
 
-// shaders/ser_probe.glsl: HitObjectRecord (scalar layout).
-struct HitObjectRecord {
-  uint32_t probed;
-  uint32_t state;  // kStateHit | kStateMiss | kStateEmpty
-  uint32_t instanceId;
-  uint32_t instanceCustomIndex;
-  uint32_t geometryIndex;
-  uint32_t primitiveIndex;
-  uint32_t hitKind;
-  uint32_t sbtRecordIndex;
-  uint32_t rayFlags;
-  uint32_t shaderRecordId;
-  float tMin;
-  float tMax;
-  float worldOrigin[3];
-  float worldDirection[3];
-  float objectOrigin[3];
-  float objectDirection[3];
-  float objectToWorld[4][3];
-  float worldToObject[4][3];
-  float attributes[4];
-  uint32_t payloadMarker;  // left in the execute payload by the executed shader (kPayloadMarker | record)
-  uint32_t payloadTail;    // kPayloadTail | record
-  uint32_t secondState;     // ProbeReorder::TwoObjects: the second object's kState* bits and SBT record
-  uint32_t secondSbtIndex;
-  uint32_t livePayloads[4];  // ProbeReorder::BothPayloads: trace marker, trace tail, execute marker, execute tail
-};
+// HitObjectRecord, HitInput and the probe's protocol words: shaders/ser_probe.h.
 static_assert(sizeof(HitObjectRecord) == 240);
-static_assert(offsetof(HitObjectRecord, payloadMarker) == 208);
-inline constexpr uint32_t kPayloadMarker = 0xC0DE0000, kPayloadTail = 0x7A110000;
-static_assert(offsetof(HitObjectRecord, tMin) == 40);
-static_assert(offsetof(HitObjectRecord, objectToWorld) == 96);
-static_assert(offsetof(HitObjectRecord, attributes) == 192);
-inline constexpr uint32_t kStateHit = 1, kStateMiss = 2, kStateEmpty = 4;
-// shaders/pcg_hash.glsl on the CPU, and what ProbeReorder::BothPayloads leaves in livePayloads for ray i.
-uint32_t pcgHash(uint32_t v);
-inline uint32_t livePayloadWord(uint32_t i, uint32_t k) {
-  switch (k) {
-    case 0: return 0x7AC00000u | (i & 0xFFFFu);
-    case 1: return pcgHash(i);
-    case 2: return 0xE8EC0000u | (i & 0xFFFFu);
-    default: return pcgHash(i ^ 0x9E3779B9u);
-  }
-}
-
-// shaders/ser_probe.glsl: HitInput, what record-hit encodes.
-struct HitInput {
-  int32_t instanceId;
-  int32_t primitiveId;
-  int32_t geometryIndex;
-  uint32_t hitKind;
-  uint32_t sbtRecordIndex;
-  uint32_t valid;
-  float t;
-  float pad;
-  float attributes[4];
-};
 static_assert(sizeof(HitInput) == 48);
 
 struct ProbeResult {

@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "framework/ser/probe.h"
+#include "shaders/hint_kind.h"
+#include "shaders/ser_reorder.h"
 
 namespace ser {
 
@@ -18,17 +20,20 @@ enum class ReorderShape {
   Divergent,  // only in even invocations
   Repeated,   // three times in a row with different hints and bit counts
 };
-// The hint given: zero, all ones, only bits above the count (ignored), uniform, per lane.
-enum class HintKind : uint32_t { Zero, AllOnes, AboveBits, Uniform, PerLane };
+// The hint given (shaders/hint_kind.h): zero, all ones, only bits above the count (ignored), uniform, per lane.
+enum class HintKind : uint32_t {
+  Zero = kHintZero,
+  AllOnes = kHintAllOnes,
+  AboveBits = kHintAboveBits,
+  Uniform = kHintUniform,
+  PerLane = kHintPerLane,
+};
 
 const char* shapeName(ReorderShape s);  // "hint", "loop", "divergent_branch", "repeated"
 const char* hintName(HintKind h);       // "zero", "all_ones", "above_bits", "uniform", "per_lane"
 
 inline constexpr uint32_t kReorderLaunch = 256;  // invocations: several subgroups on every device
-inline constexpr uint32_t kReorderWords = 96;    // per invocation (ser_reorder.rgen)
-inline constexpr uint32_t kStateWords = 39;      // state words written on each side (35 without int64/fp64)
-inline constexpr uint32_t kAfter = 48, kReordersWord = 90, kSubgroupSizeWord = 91, kSubgroupAddWord = 92,
-                          kBallotWord = 93, kSlotWord = 94;
+// The words per invocation (kReorderWords, kAfter, kWord*, kStateWords, ...): shaders/ser_reorder.h.
 
 struct ReorderKey {
   Dialect dialect;

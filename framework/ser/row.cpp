@@ -48,11 +48,6 @@ RayProgram RowPipeline::program() const {
 
 std::vector<ShaderModule> RowPipeline::shaders() const { return program().shaders(); }
 
-uint32_t rowWord(uint32_t primitive, uint32_t j, bool floatLane) {
-  const uint32_t w = pcgHash(primitive * 8u + j);
-  return floatLane ? (w & 0x807FFFFFu) | 0x3F000000u : w;
-}
-
 std::vector<uint32_t> runRow(Session& session, const FeatureSet& features, const RowPipeline& p,
                              RowGeometry geometry, std::vector<uint32_t> control) {
   // Bindings: 0 TLAS, 1 kRowWords words per ray, 2 control words.

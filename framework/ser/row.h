@@ -17,13 +17,13 @@
 #include "framework/scene/scene.h"
 #include "framework/ser/probe.h"
 #include "framework/vk/features.h"
+#include "shaders/ser_row.h"
 
 namespace ser {
 
 class Session;
 
-inline constexpr uint32_t kRowPrimitives = 16, kRowRays = 18, kRowWords = 32, kRowControlWords = 8;
-inline constexpr float kRowShift = 64;
+// kRowPrimitives, kRowRays, kRowWords, kRowControlWords, kRowShift and rowWord: shaders/ser_row.h.
 
 enum class RowGeometry { Boxes, OpaqueTriangles, NonOpaqueTriangles };
 Scene rowScene(RowGeometry geometry);
@@ -43,9 +43,5 @@ struct RowPipeline {
 // kRowWords words per ray (the dispatch is cached in the session).
 std::vector<uint32_t> runRow(Session& session, const FeatureSet& features, const RowPipeline& pipeline,
                              RowGeometry geometry, std::vector<uint32_t> control);
-
-// What shaders/ser_row.glsl's rowWord gives: pcgHash(k * 8 + j), or for a float lane the same bits with the
-// exponent forced into [0.5, 2) (finite, normal, never flushed).
-uint32_t rowWord(uint32_t primitive, uint32_t j, bool floatLane);
 
 }  // namespace ser

@@ -39,7 +39,7 @@ EShLanguage language(VkShaderStageFlagBits stage) {
   }
 }
 
-// #include "x.glsl" resolves against the embedded shaders/ folder.
+// #include "<file>" resolves against the embedded shaders/ folder.
 class EmbeddedIncluder : public glslang::TShader::Includer {
  public:
   IncludeResult* includeLocal(const char* header, const char*, size_t) override { return find(header); }

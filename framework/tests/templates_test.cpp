@@ -32,15 +32,15 @@ TEST(Templates, UnterminatedPoint) {
 }
 
 TEST(Templates, IncludesAreExpandedBeforeSubstitution) {
-  // ser_probe.rgen's ${CONSTRUCT} point lives in the included ser_probe.glsl.
-  const std::string text = instantiateFile("ser_probe.rgen", {{"DIALECT", "NV"}, {"CONSTRUCT", "/*made*/"},
-                                                              {"REORDER", ""}, {"EXECUTE", ""},
-                                                              {"EXEC_PAYLOAD", "ProbePayload"}, {"EXEC_LOCATION", "2"},
-                                                              {"PROBE_EXTENSIONS", ""}, {"PROBE_HITS", "1"},
-                                                              {"PROBE_MISSES", "1"}, {"PROBE_KEY", "nv.test"},
-                                                              {"PROBE_IN_RAYGEN", "1"}});
-  EXPECT_NE(text.find("/*made*/"), std::string::npos);
+  // ser_probe.rgen's ${CONSTRUCT} point lives in the included ser_probe.glsl, its records in the header
+  // ser_probe.glsl includes (ser_probe.h, shared with C++).
+  const std::string text = instantiateFile("ser_probe.rgen", {{"DIALECT", "NV"}, {"CONSTRUCT", "made"},
+                                                              {"REORDER", "none"}, {"OTHER_PAYLOAD", "0"},
+                                                              {"PROBE_HITS", "1"}, {"PROBE_MISSES", "1"},
+                                                              {"PROBE_KEY", "nv.test"}, {"PROBE_IN_RAYGEN", "1"}});
+  EXPECT_NE(text.find("#define CONSTRUCT_made"), std::string::npos);
   EXPECT_EQ(text.find("#include \"ser_probe.glsl\""), std::string::npos);
+  EXPECT_EQ(text.find("#include \"ser_probe.h\""), std::string::npos);
   EXPECT_NE(text.find("struct HitObjectRecord"), std::string::npos);
 }
 

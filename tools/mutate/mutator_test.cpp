@@ -32,12 +32,23 @@ std::vector<uint32_t> compileFile(const std::string& file, VkShaderStageFlagBits
   return compileGlsl(instantiateFile(file, subs), stage, file);
 }
 
-// The probe's ray generation shader (or shader `index` of the probe pipeline), optionally with substitution
-// points overridden.
-Words compileProbe(const ProbeKey& key, size_t index = 0, const Substitutions& overrides = {}) {
-  ShaderModule s = probeShaders(key)[index];
-  for (const auto& [k, v] : overrides) s.subs[k] = v;
+// The probe's ray generation shader (or shader `index` of the probe pipeline).
+Words compileProbe(const ProbeKey& key, size_t index = 0) {
+  const ShaderModule s = probeShaders(key)[index];
   return compileGlsl(instantiateFile(s.file, s.subs), s.stage, s.file);
+}
+
+// The probe's ray generation shader with one statement of its source replaced: forms no case uses, or
+// constant operands where the probe reads a buffer. `extension` goes right after the #version line.
+Words compileProbeEdited(const ProbeKey& key, const std::string& from, const std::string& to,
+                         const std::string& extension = "") {
+  const ShaderModule s = probeShaders(key)[0];
+  std::string text = instantiateFile(s.file, s.subs);
+  const size_t at = text.find(from);
+  if (at == std::string::npos) throw std::runtime_error("no '" + from + "' in " + s.file);
+  text.replace(at, from.size(), to);
+  if (!extension.empty()) text.insert(text.find('\n') + 1, extension + "\n");
+  return compileGlsl(text, s.stage, s.file);
 }
 
 size_t differingWords(const std::vector<uint32_t>& a, const std::vector<uint32_t>& b) {
@@ -295,17 +306,15 @@ TEST(Mutator, ExecuteSkipAndRepeatOfTheFusedForms) {
   }
 }
 
-// The motion form (no case uses it yet): the probe's fused trace with a time, through the template's
-// construction point.
+// The motion form (no case uses it yet): the probe's fused trace with a time in place of its own.
 TEST(Mutator, ExecuteOperatorsOnTheFusedMotionTrace) {
-  const std::string args =
-      "h, tlas, r.flags, r.cullMask, r.sbtOffset, r.sbtStride, r.missIndex, r.origin, r.tMin, r.direction, r.tMax, "
-      "0.5";
   for (bool hinted : {false, true}) {
-    const auto spirv = compileProbe(
-        {Dialect::Ext, Construct::Trace, Stage::Raygen, ProbeReorder::TraceReorderExecute}, 0,
-        {{"CONSTRUCT", "hitObjectTraceMotionReorderExecuteEXT(" + args + (hinted ? ", 7u, 9u" : "") + ", EXEC_LOCATION);"},
-         {"PROBE_EXTENSIONS", "#extension GL_NV_ray_tracing_motion_blur : require"}});
+    const auto spirv = compileProbeEdited(
+        {Dialect::Ext, Construct::Trace, Stage::Raygen, ProbeReorder::TraceReorderExecute},
+        "hoTraceReorderExecute(TRACE_ARGS, EXEC_LOCATION);",
+        std::string("hitObjectTraceMotionReorderExecuteEXT(TRACE_ARGS, 0.5") + (hinted ? ", 7u, 9u" : "") +
+            ", EXEC_LOCATION);",
+        "#extension GL_NV_ray_tracing_motion_blur : require");
     const auto fused = withOpcode(spirv, Op::OpHitObjectTraceMotionReorderExecuteEXT);
     ASSERT_EQ(fused.size(), 1u);
     const Inst& in = fused[0];
@@ -477,15 +486,16 @@ TEST(Mutator, HintBitsMovesTheConstantBitCountByOne) {
     const ShaderModule an = activityShaders(d, ActivityMode::HitObject, false)[0];
     EXPECT_EQ(countSites(compileFile(an.file, an.stage, an.subs), plus), 0u);
   }
-  // The fused EXT forms with a constant bit count (the probe's execute and construction points).
-  const auto re = compileProbe({Dialect::Ext, Construct::Trace, Stage::Raygen, ProbeReorder::ReorderExecuteHint}, 0,
-                               {{"EXECUTE", "hoReorderExecute(h, 7u, 5u, EXEC_LOCATION);"}});
+  // The fused EXT forms with a constant bit count in place of the probe's hint and count.
+  const auto re = compileProbeEdited({Dialect::Ext, Construct::Trace, Stage::Raygen, ProbeReorder::ReorderExecuteHint},
+                                     "hoReorderExecute(h, hintFor(i, h), reorderBits, EXEC_LOCATION);",
+                                     "hoReorderExecute(h, 7u, 5u, EXEC_LOCATION);");
   check(re, plus, Op::OpHitObjectReorderExecuteShaderEXT, 4, {{5, 6}}, "reorder_execute_hint");
   check(re, minus, Op::OpHitObjectReorderExecuteShaderEXT, 4, {{5, 4}}, "reorder_execute_hint");
-  const std::string args =
-      "h, tlas, r.flags, r.cullMask, r.sbtOffset, r.sbtStride, r.missIndex, r.origin, r.tMin, r.direction, r.tMax";
-  const auto tre = compileProbe({Dialect::Ext, Construct::Trace, Stage::Raygen, ProbeReorder::TraceReorderExecuteHint}, 0,
-                                {{"CONSTRUCT", "hoTraceReorderExecute(" + args + ", 7u, 32u, EXEC_LOCATION);"}});
+  const auto tre = compileProbeEdited(
+      {Dialect::Ext, Construct::Trace, Stage::Raygen, ProbeReorder::TraceReorderExecuteHint},
+      "hoTraceReorderExecute(TRACE_ARGS, hintFor(i, h), reorderBits, EXEC_LOCATION);",
+      "hoTraceReorderExecute(TRACE_ARGS, 7u, 32u, EXEC_LOCATION);");
   check(tre, plus, Op::OpHitObjectTraceReorderExecuteEXT, 14, {}, "trace_reorder_execute_hint");  // 32 + 1: clamped
   check(tre, minus, Op::OpHitObjectTraceReorderExecuteEXT, 14, {{32, 31}}, "trace_reorder_execute_hint");
   // The probe's own fused forms read the count from a buffer.
