@@ -1,19 +1,18 @@
 // scene.<name>: every scene of the library traced through the capture pipeline (core ray tracing only) and
-// compared ray by ray with the reference model: the check that the reference, the scene builders and the
-// engine agree with a real driver before any SER case relies on them.
+// compared ray by ray with the reference model's outcomes and bounds, as the committed expected/<name>.jsonl
+// holds them (the files the hit-object families read): the check that the reference, the scene builders and
+// the engine agree with a real driver before any SER case relies on them.
 #include <algorithm>
-#include <cmath>
-#include <cstring>
-#include <utility>
+#include <optional>
 
 #include "framework/capture/capture.h"
 #include "framework/capture/ray_builtins.h"
-#include "framework/compare/error_stats.h"
 #include "framework/compare/expectations.h"
+#include "framework/compare/hit_fields_check.h"
 #include "framework/core/case.h"
 #include "framework/core/session.h"
+#include "framework/expected/expected_file.h"
 #include "framework/reference/tolerance.h"
-#include "framework/reference/trace.h"
 #include "framework/scene/library.h"
 
 namespace ser {
@@ -25,35 +24,10 @@ bool isProcedural(const Scene& scene, const CaptureRecord& r) {
   return r.geometryIndex < blas.geometries.size() && !blas.geometries[r.geometryIndex].isTriangles();
 }
 
-double maxAbs(glm::dvec3 v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
-
-// Per-field error of `got` against the acceptable outcome it matched, each against the field's magnitude
-// scale (error_stats.h): |t|; 1 for barycentrics (in [0, 1]) and unit normals; the max norm of a vector;
-// for a matrix, the largest entry of its 3x3 part (columns 0-2) or of its translation (column 3).
-void addErrors(ErrorStats& stats, const HitRecord& e, const HitRecord& g, const Tolerances& tol) {
-  if (!e.hit) return;
-  stats.add("t", e.t, g.t, tol.t, std::abs(e.t));
-  for (uint32_t i = 0; i < e.attributeCount; ++i)
-    stats.add(e.triangle ? "barycentrics" : "sphere_normal", e.attributes[i], g.attributes[i], tol.attributes[i], 1.0);
-  const auto scales = [](const glm::dmat4x3& m) {
-    return std::pair{std::max({maxAbs(m[0]), maxAbs(m[1]), maxAbs(m[2])}), maxAbs(m[3])};
-  };
-  const auto [o2wLinear, o2wTranslation] = scales(e.objectToWorld);
-  const auto [w2oLinear, w2oTranslation] = scales(e.worldToObject);
-  for (int k = 0; k < 3; ++k) {
-    stats.add("object_origin", e.objectOrigin[k], g.objectOrigin[k], tol.objectOrigin[k], maxAbs(e.objectOrigin));
-    stats.add("object_direction", e.objectDirection[k], g.objectDirection[k], tol.objectDirection[k],
-              maxAbs(e.objectDirection));
-    for (int c = 0; c < 4; ++c) {
-      stats.add("object_to_world", e.objectToWorld[c][k], g.objectToWorld[c][k], tol.objectToWorld[c][k],
-                c < 3 ? o2wLinear : o2wTranslation);
-      stats.add("world_to_object", e.worldToObject[c][k], g.worldToObject[c][k], tol.worldToObject[c][k],
-                c < 3 ? w2oLinear : w2oTranslation);
-    }
-  }
-}
-
 Result runScene(Session& session, const Scene& scene) {
+  const ExpectedLookup& lookup = lookupExpected(scene);
+  if (!lookup.expected) return Result::fail("no expected results: " + lookup.error);
+  const std::vector<ExpectedRay>& expected = lookup.expected->rays;
   const std::vector<CaptureRecord> records = captureScene(session, scene);
   Expectations expect;
   ErrorStats stats;
@@ -62,7 +36,8 @@ Result runScene(Session& session, const Scene& scene) {
   for (size_t i = 0; i < scene.rays.size(); ++i) {
     const Ray& ray = scene.rays[i];
     const CaptureRecord& r = records[i];
-    const RayOutcome outcome = traceReference(scene, ray);
+    const ExpectedRay& x = expected[i];
+    const RayOutcome& outcome = x.outcome;
     ambiguous += outcome.ambiguous();
     if (r.shader == kCaptureNone) {
       // Only a hit with SkipClosestHitShader runs no shader at all.
@@ -81,10 +56,9 @@ Result runScene(Session& session, const Scene& scene) {
     hits += got.hit;
     std::string why;
     expect.check();
-    if (!matchesAny(scene, ray, outcome, got, &why)) {
-      RayOutcome leak;
-      leak.acceptable = outcome.watertightnessViolations;
-      if (!leak.acceptable.empty() && matchesAny(scene, ray, leak, got, nullptr)) {
+    const std::optional<size_t> matched = firstMatch(outcome.acceptable, x.tolerances, got, &why);
+    if (!matched) {
+      if (firstMatch(outcome.watertightnessViolations, x.violationTolerances, got, nullptr)) {
         // Conformant (watertightness is a "should") but a leak through a shared edge.
         if (leaks++ < 3) leakRays += (leakRays.empty() ? "" : ", ") + std::to_string(i);
         continue;
@@ -92,13 +66,8 @@ Result runScene(Session& session, const Scene& scene) {
       expect.mismatch(i, "outcome", why);
       continue;
     }
-    for (const HitRecord& e : outcome.acceptable) {
-      const Tolerances tol = tolerancesFor(scene, ray, e);
-      if (matches(e, got, tol, nullptr)) {
-        addErrors(stats, e, got, tol);
-        break;
-      }
-    }
+    // Per-field error of `got` against the outcome it matched (hit_fields.h: each field's scale).
+    addHitErrors(stats, outcome.acceptable[*matched], got, x.tolerances[*matched]);
   }
   Result result = expect.result();
   const std::string counts = std::to_string(scene.rays.size()) + " rays (" + std::to_string(hits) + " hits, " +

@@ -27,10 +27,14 @@ constexpr Construct kConstructs[] = {Construct::Trace, Construct::RecordMiss, Co
 constexpr Stage kStages[] = {Stage::Raygen, Stage::ClosestHit, Stage::Miss};
 
 // Reference outcomes (the committed expected/<scene>.jsonl) and record-hit inputs of a scene, read once at
-// generation. A missing or stale file throws InputError, which ser-suite reports (exit 5).
+// generation. Where the file is missing, stale or malformed, the scene's cases fail with lookupExpected's
+// error; which cases exist is then decided on the reference model's outcomes, computed here, so that the
+// case list does not depend on the file.
 struct SceneData {
   const Scene* scene;
-  const std::vector<ExpectedRay>* rays;  // expectedFor(*scene).rays
+  const std::vector<ExpectedRay>* rays;  // the file's, or `computed`'s
+  std::string error;                     // why the file cannot be used; empty when it can
+  ExpectedScene computed;
   std::map<Construct, std::vector<HitInput>> inputs;
 };
 
@@ -40,7 +44,14 @@ const std::vector<std::unique_ptr<SceneData>>& sceneData() {
     for (const Scene& s : sceneLibrary()) {
       auto d = std::make_unique<SceneData>();
       d->scene = &s;
-      d->rays = &expectedFor(s).rays;
+      const ExpectedLookup& lookup = lookupExpected(s);
+      if (lookup.expected) {
+        d->rays = &lookup.expected->rays;
+      } else {
+        d->error = "no expected results: " + lookup.error;
+        d->computed = computeExpected(s);
+        d->rays = &d->computed.rays;
+      }
       for (Construct c : kConstructs) d->inputs[c] = recordHitInputs(s, *d->rays, c);
       all.push_back(std::move(d));
     }
@@ -52,6 +63,7 @@ const std::vector<std::unique_ptr<SceneData>>& sceneData() {
 // Checks `getters` on every ray where they are defined. `hint` and `bits` feed a hinted reorder.
 Result runGetters(Session& session, const ProbeKey& key, const SceneData& d, const std::vector<const Getter*>& getters,
                   ProbeHint hint = ProbeHint::Zero, uint32_t bits = 0) {
+  if (!d.error.empty()) return Result::fail(d.error);
   const Scene& scene = *d.scene;
   const std::vector<HitInput>& inputs = d.inputs.at(key.construct);
   const ProbeResult& result = runProbe(session, key, scene, inputs, hint, bits);
@@ -71,9 +83,10 @@ Result runGetters(Session& session, const ProbeKey& key, const SceneData& d, con
     if (!ran) continue;
     if (x.leak && leaks++ < 3) leakRays += (leakRays.empty() ? "" : ", ") + std::to_string(i);
     bool checked = false;
+    const HitRecord gotHit = toHitRecord(got, x.expected.triangle);
     for (const Getter* getter : getters) {
       if (!(getter->kinds & kindBit(x.kind)) || (getter->extOnly && key.dialect != Dialect::Ext)) continue;
-      getter->check({i, scene.rays[i], x, got, result.executions[i]}, expect, *errors);
+      getter->check({i, scene.rays[i], x, got, gotHit, result.executions[i]}, expect, *errors);
       checked = true;
     }
     rays += checked;

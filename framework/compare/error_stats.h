@@ -2,9 +2,9 @@
 // reports so that tolerances can be judged against real drivers (too loose, too tight).
 //
 // Each sample carries the field's magnitude scale: the size of the quantity the component belongs to
-// (|t| for t, 1 for barycentrics and unit normals, the max norm of the whole vector or matrix column
-// for vectors and matrices). ULPs and relative errors are measured against that scale, not against the
-// component itself: a component that is exactly 0 (an axis-aligned direction, an off-diagonal matrix
+// (framework/reference/hit_fields.h: |t| for t, 1 for barycentrics and unit normals, the max norm of a
+// vector, the largest entry of a matrix's 3x3 part or of its translation column). ULPs and relative errors
+// are measured against that scale, not against the component itself: a component that is exactly 0 (an axis-aligned direction, an off-diagonal matrix
 // entry, a barycentric on an edge) would otherwise turn a 1e-8 error into millions of "ULPs" of the
 // smallest denormal, and a float implementation's error in it is set by the size of the values it was
 // computed from, which is the scale.

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <xxhash.h>
 
+#include "framework/reference/hit_fields.h"
 #include "framework/reference/trace.h"
 
 namespace ser {
@@ -23,7 +24,7 @@ namespace ser {
 namespace {
 
 using nlohmann::ordered_json;
-constexpr unsigned kFormat = 1;
+constexpr unsigned kFormat = 2;
 
 // ---- fingerprint ----------------------------------------------------------------------------------------
 
@@ -46,58 +47,45 @@ class SceneBytes {
 
 // A double as JSON: a number, or the string "inf" / "-inf" (an error bound can overflow; JSON has no
 // infinity). NaN is refused: no reference value or bound is ever NaN on purpose.
-ordered_json finite(double v, const char* field) {
-  if (std::isnan(v)) throw std::invalid_argument(std::string(field) + " is NaN");
+ordered_json valueJson(double v, const std::string& field) {
+  if (std::isnan(v)) throw std::invalid_argument(field + " is NaN");
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   return v;
 }
-
-ordered_json vec3Json(const glm::dvec3& v, const char* field) {
-  return ordered_json::array({finite(v.x, field), finite(v.y, field), finite(v.z, field)});
+ordered_json valueJson(bool v, const std::string&) { return v; }
+ordered_json valueJson(uint32_t v, const std::string&) { return v; }
+ordered_json valueJson(const glm::dvec3& v, const std::string& field) {
+  return ordered_json::array({valueJson(v.x, field), valueJson(v.y, field), valueJson(v.z, field)});
 }
-
 // Four columns of three, as glm (and gl_ObjectToWorldEXT) store them.
-ordered_json matJson(const glm::dmat4x3& m, const char* field) {
+ordered_json valueJson(const glm::dmat4x3& m, const std::string& field) {
   ordered_json j = ordered_json::array();
-  for (int c = 0; c < 4; ++c) j.push_back(vec3Json(m[c], field));
+  for (int c = 0; c < 4; ++c) j.push_back(valueJson(m[c], field));
+  return j;
+}
+ordered_json valueJson(const std::array<double, 4>& a, const std::string& field) {
+  ordered_json j = ordered_json::array();
+  for (double v : a) j.push_back(valueJson(v, field));
   return j;
 }
 
-ordered_json array4Json(const std::array<double, 4>& a, const char* field) {
-  ordered_json j = ordered_json::array();
-  for (double v : a) j.push_back(finite(v, field));
-  return j;
-}
-
+// Every field of hit_fields.h, by its name.
 ordered_json recordJson(const HitRecord& h) {
   ordered_json j;
-  j["hit"] = h.hit;
-  j["miss_index"] = h.missIndex;
-  j["t"] = finite(h.t, "t");
-  j["instance_index"] = h.instanceIndex;
-  j["instance_custom_index"] = h.instanceCustomIndex;
-  j["geometry_index"] = h.geometryIndex;
-  j["primitive_index"] = h.primitiveIndex;
-  j["hit_kind"] = h.hitKind;
-  j["sbt_record_index"] = h.sbtRecordIndex;
-  j["triangle"] = h.triangle;
-  j["object_origin"] = vec3Json(h.objectOrigin, "object_origin");
-  j["object_direction"] = vec3Json(h.objectDirection, "object_direction");
-  j["object_to_world"] = matJson(h.objectToWorld, "object_to_world");
-  j["world_to_object"] = matJson(h.worldToObject, "world_to_object");
-  j["attributes"] = array4Json(h.attributes, "attributes");
-  j["attribute_count"] = h.attributeCount;
+  forEachHitField([&](const auto& f) { j[f.name] = valueJson(h.*f.member, f.name); });
   return j;
 }
 
 ordered_json tolerancesJson(const Tolerances& t) {
   ordered_json j;
-  j["t"] = finite(t.t, "tolerances.t");
-  j["attributes"] = array4Json(t.attributes, "tolerances.attributes");
-  j["object_origin"] = vec3Json(t.objectOrigin, "tolerances.object_origin");
-  j["object_direction"] = vec3Json(t.objectDirection, "tolerances.object_direction");
-  j["object_to_world"] = matJson(t.objectToWorld, "tolerances.object_to_world");
-  j["world_to_object"] = matJson(t.worldToObject, "tolerances.world_to_object");
+  forEachFloatField([&](const auto& f) { j[f.name] = valueJson(t.*f.tolerance, std::string("tolerances.") + f.name); });
+  return j;
+}
+
+// A record with its "tolerances" object.
+ordered_json boundedJson(const HitRecord& h, const Tolerances& t) {
+  ordered_json j = recordJson(h);
+  j["tolerances"] = tolerancesJson(t);
   return j;
 }
 
@@ -106,13 +94,12 @@ ordered_json rayJson(size_t i, const ExpectedRay& r) {
   j["ray"] = i;
   j["ambiguity"] = r.outcome.ambiguity;
   j["acceptable"] = ordered_json::array();
-  for (size_t k = 0; k < r.outcome.acceptable.size(); ++k) {
-    ordered_json a = recordJson(r.outcome.acceptable[k]);
-    a["tolerances"] = tolerancesJson(r.tolerances[k]);
-    j["acceptable"].push_back(std::move(a));
-  }
+  for (size_t k = 0; k < r.outcome.acceptable.size(); ++k)
+    j["acceptable"].push_back(boundedJson(r.outcome.acceptable[k], r.tolerances[k]));
   j["watertightness_violations"] = ordered_json::array();
-  for (const HitRecord& v : r.outcome.watertightnessViolations) j["watertightness_violations"].push_back(recordJson(v));
+  for (size_t k = 0; k < r.outcome.watertightnessViolations.size(); ++k)
+    j["watertightness_violations"].push_back(
+        boundedJson(r.outcome.watertightnessViolations[k], r.violationTolerances[k]));
   return j;
 }
 
@@ -245,24 +232,16 @@ class Object {
   std::vector<std::string> taken_;
 };
 
+void read(Object& o, const char* key, bool& v) { v = o.boolean(key); }
+void read(Object& o, const char* key, uint32_t& v) { v = o.u32(key); }
+void read(Object& o, const char* key, double& v) { v = o.number(key); }
+void read(Object& o, const char* key, glm::dvec3& v) { v = o.vec3(key); }
+void read(Object& o, const char* key, glm::dmat4x3& v) { v = o.mat(key); }
+void read(Object& o, const char* key, std::array<double, 4>& v) { v = o.array4(key); }
+
 HitRecord recordOf(Object& o) {
   HitRecord h;
-  h.hit = o.boolean("hit");
-  h.missIndex = o.u32("miss_index");
-  h.t = o.number("t");
-  h.instanceIndex = o.u32("instance_index");
-  h.instanceCustomIndex = o.u32("instance_custom_index");
-  h.geometryIndex = o.u32("geometry_index");
-  h.primitiveIndex = o.u32("primitive_index");
-  h.hitKind = o.u32("hit_kind");
-  h.sbtRecordIndex = o.u32("sbt_record_index");
-  h.triangle = o.boolean("triangle");
-  h.objectOrigin = o.vec3("object_origin");
-  h.objectDirection = o.vec3("object_direction");
-  h.objectToWorld = o.mat("object_to_world");
-  h.worldToObject = o.mat("world_to_object");
-  h.attributes = o.array4("attributes");
-  h.attributeCount = o.u32("attribute_count");
+  forEachHitField([&](const auto& f) { read(o, f.name, h.*f.member); });
   if (h.attributeCount > h.attributes.size())
     o.line().fail("attribute_count " + std::to_string(h.attributeCount) + " is more than the 4 attributes stored");
   return h;
@@ -270,14 +249,23 @@ HitRecord recordOf(Object& o) {
 
 Tolerances tolerancesOf(Object& o) {
   Tolerances t;
-  t.t = o.number("t");
-  t.attributes = o.array4("attributes");
-  t.objectOrigin = o.vec3("object_origin");
-  t.objectDirection = o.vec3("object_direction");
-  t.objectToWorld = o.mat("object_to_world");
-  t.worldToObject = o.mat("world_to_object");
+  forEachFloatField([&](const auto& f) { read(o, f.name, t.*f.tolerance); });
   o.done();
   return t;
+}
+
+// An array of records with their "tolerances" objects (`where` names it in messages).
+void boundedRecordsOf(const Line& line, const ordered_json& array, const std::string& where,
+                      std::vector<HitRecord>& records, std::vector<Tolerances>& tolerances) {
+  for (size_t k = 0; k < array.size(); ++k) {
+    Object a(line, array[k], where + "[" + std::to_string(k) + "]");
+    records.push_back(recordOf(a));
+    std::string tolWhere;
+    const ordered_json& tol = a.at("tolerances", tolWhere);
+    Object t(line, tol, tolWhere);
+    tolerances.push_back(tolerancesOf(t));
+    a.done();
+  }
 }
 
 ordered_json parseLine(const Line& line, std::string_view text) {
@@ -347,6 +335,8 @@ ExpectedScene computeExpected(const Scene& scene) {
       ExpectedRay r;
       r.outcome = traceReference(scene, scene.rays[i]);
       for (const HitRecord& h : r.outcome.acceptable) r.tolerances.push_back(tolerancesFor(scene, scene.rays[i], h));
+      for (const HitRecord& h : r.outcome.watertightnessViolations)
+        r.violationTolerances.push_back(tolerancesFor(scene, scene.rays[i], h));
       e.rays.push_back(std::move(r));
     } catch (const std::exception& ex) {
       throw std::runtime_error("scene " + scene.name + ", ray " + std::to_string(i) + ": " + ex.what());
@@ -364,9 +354,13 @@ std::string formatExpected(const ExpectedScene& expected) {
   std::string text = header.dump() + "\n";
   for (size_t i = 0; i < expected.rays.size(); ++i) {
     const ExpectedRay& r = expected.rays[i];
-    if (r.tolerances.size() != r.outcome.acceptable.size())
-      throw std::invalid_argument("scene " + expected.scene + ", ray " + std::to_string(i) + " has " + std::to_string(r.tolerances.size()) +
-                                  " tolerances for " + std::to_string(r.outcome.acceptable.size()) + " outcomes");
+    if (r.tolerances.size() != r.outcome.acceptable.size() ||
+        r.violationTolerances.size() != r.outcome.watertightnessViolations.size())
+      throw std::invalid_argument("scene " + expected.scene + ", ray " + std::to_string(i) + " has " +
+                                  std::to_string(r.tolerances.size()) + " + " +
+                                  std::to_string(r.violationTolerances.size()) + " tolerances for " +
+                                  std::to_string(r.outcome.acceptable.size()) + " outcomes and " +
+                                  std::to_string(r.outcome.watertightnessViolations.size()) + " violations");
     try {
       text += rayJson(i, r).dump() + "\n";
     } catch (const std::invalid_argument& e) {
@@ -416,21 +410,9 @@ ExpectedScene parseExpected(std::string_view text, const std::string& path) {
     std::string where;
     const ordered_json& acceptable = o.array("acceptable", where);
     if (acceptable.empty()) line.fail(inQuotes(where) + " is empty, expected at least one outcome");
-    for (size_t k = 0; k < acceptable.size(); ++k) {
-      Object a(line, acceptable[k], where + "[" + std::to_string(k) + "]");
-      r.outcome.acceptable.push_back(recordOf(a));
-      std::string tolWhere;
-      const ordered_json& tol = a.at("tolerances", tolWhere);
-      Object t(line, tol, tolWhere);
-      r.tolerances.push_back(tolerancesOf(t));
-      a.done();
-    }
+    boundedRecordsOf(line, acceptable, where, r.outcome.acceptable, r.tolerances);
     const ordered_json& violations = o.array("watertightness_violations", where);
-    for (size_t k = 0; k < violations.size(); ++k) {
-      Object v(line, violations[k], where + "[" + std::to_string(k) + "]");
-      r.outcome.watertightnessViolations.push_back(recordOf(v));
-      v.done();
-    }
+    boundedRecordsOf(line, violations, where, r.outcome.watertightnessViolations, r.violationTolerances);
     o.done();
     e.rays.push_back(std::move(r));
   }
@@ -452,26 +434,51 @@ std::string expectedDirectory() {
   return SER_SOURCE_EXPECTED_DIR;
 }
 
-const ExpectedScene& expectedFor(const Scene& scene) {
-  static std::mutex mutex;
-  static std::map<std::string, std::unique_ptr<ExpectedScene>> cache;
-  const std::lock_guard lock(mutex);
-  auto& slot = cache[scene.name];
-  if (slot) return *slot;
+namespace {
 
+struct Loaded {
+  std::unique_ptr<ExpectedScene> scene;
+  ExpectedLookup lookup;
+};
+
+Loaded failed(std::string error) { return {nullptr, {nullptr, std::move(error)}}; }
+
+Loaded load(const Scene& scene) {
   const std::string path = (std::filesystem::path(expectedDirectory()) / (scene.name + ".jsonl")).string();
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    if (!std::filesystem::exists(path)) throw InputError(path + ": missing; run runner/expected");
-    throw InputError(path + ": cannot read: " + std::strerror(errno));
+    if (!std::filesystem::exists(path)) return failed(path + ": missing; run runner/expected");
+    return failed(path + ": cannot read: " + std::strerror(errno));
   }
   std::ostringstream text;
   text << in.rdbuf();
-  ExpectedScene parsed = parseExpected(text.str(), path);
-  if (parsed.scene != scene.name || parsed.fingerprint != sceneFingerprint(scene))
-    throw InputError(path + ":1: generated for a different version of scene " + scene.name + "; run runner/expected");
-  slot = std::make_unique<ExpectedScene>(std::move(parsed));
-  return *slot;
+  Loaded out;
+  try {
+    out.scene = std::make_unique<ExpectedScene>(parseExpected(text.str(), path));
+  } catch (const InputError& e) {
+    return failed(e.what());
+  }
+  if (out.scene->scene != scene.name || out.scene->fingerprint != sceneFingerprint(scene))
+    return failed(path + ":1: generated for a different version of scene " + scene.name + "; run runner/expected");
+  out.lookup.expected = out.scene.get();
+  return out;
+}
+
+}  // namespace
+
+const ExpectedLookup& lookupExpected(const Scene& scene) {
+  static std::mutex mutex;
+  static std::map<std::string, Loaded> cache;
+  const std::lock_guard lock(mutex);
+  auto it = cache.find(scene.name);
+  if (it == cache.end()) it = cache.emplace(scene.name, load(scene)).first;
+  return it->second.lookup;
+}
+
+const ExpectedScene& expectedFor(const Scene& scene) {
+  const ExpectedLookup& found = lookupExpected(scene);
+  if (!found.expected) throw InputError(found.error);
+  return *found.expected;
 }
 
 }  // namespace ser

@@ -3,10 +3,11 @@
 // shows up as a reviewable diff, and the cases read their expectations instead of recomputing them.
 //
 // Format (JSON lines, keys in a fixed order, doubles written so that they parse back bit-identical):
-//   line 1:     {"format":1,"scene":NAME,"rays":N,"fingerprint":"16 hex digits"}
-//   line 2+i:   {"ray":i,"ambiguity":"...","acceptable":[OUTCOME,...],"watertightness_violations":[RECORD,...]}
-// where OUTCOME is a RECORD (every HitRecord field, snake_case) with a "tolerances" object (tolerancesFor);
-// an infinite double (an overflowing error bound) is the string "inf" or "-inf".
+//   line 1:     {"format":2,"scene":NAME,"rays":N,"fingerprint":"16 hex digits"}
+//   line 2+i:   {"ray":i,"ambiguity":"...","acceptable":[OUTCOME,...],"watertightness_violations":[OUTCOME,...]}
+// where OUTCOME is a record (every field of framework/reference/hit_fields.h, by its name, in its order)
+// with a "tolerances" object (tolerancesFor: the float fields' bounds, same names and order); an infinite
+// double (an overflowing error bound) is the string "inf" or "-inf".
 // The fingerprint is XXH3-64 of everything in the Scene that affects results (geometry, instances, hit
 // groups, miss count, rays; floats bit-exact; not the name), so a file made for another version of the
 // scene is refused instead of being trusted.
@@ -28,7 +29,8 @@ namespace ser {
 
 struct ExpectedRay {
   RayOutcome outcome;
-  std::vector<Tolerances> tolerances;  // one per outcome.acceptable, same order
+  std::vector<Tolerances> tolerances;           // one per outcome.acceptable, same order
+  std::vector<Tolerances> violationTolerances;  // one per outcome.watertightnessViolations, same order
 };
 
 struct ExpectedScene {
@@ -58,10 +60,18 @@ ExpectedScene parseExpected(std::string_view text, const std::string& path);
 // where /proc/self/exe is lib/ld-linux-x86-64.so.2); else the source tree's expected/.
 std::string expectedDirectory();
 
-// The parsed <expectedDirectory()>/<scene.name>.jsonl, read once per scene. Throws InputError
-// "PATH: missing; run runner/expected" when there is no file, and
-// "PATH:1: generated for a different version of scene NAME; run runner/expected" when its fingerprint (or
-// scene name) is not this scene's.
+// The parsed <expectedDirectory()>/<scene.name>.jsonl, read once per scene, or why there is none:
+//   "PATH: missing; run runner/expected" when there is no file,
+//   "PATH:1: generated for a different version of scene NAME; run runner/expected" when its fingerprint (or
+//   scene name) is not this scene's, and parseExpected's "PATH:LINE: ..." for a malformed file.
+// A case that needs the file fails with the error; nothing else depends on it.
+struct ExpectedLookup {
+  const ExpectedScene* expected = nullptr;
+  std::string error;  // set when expected is null
+};
+const ExpectedLookup& lookupExpected(const Scene& scene);
+
+// lookupExpected(scene).expected; throws InputError with its error when there is none.
 const ExpectedScene& expectedFor(const Scene& scene);
 
 }  // namespace ser

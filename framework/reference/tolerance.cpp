@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "framework/reference/hit_fields.h"
 #include "framework/reference/instance_space.h"
 #include "framework/reference/procedural.h"
 #include "framework/reference/triangle.h"
@@ -65,50 +66,39 @@ class Mismatches {
 
 bool matches(const HitRecord& expected, const HitRecord& got, const Tolerances& tol, std::string* why) {
   Mismatches m;
-  m.exact("hit", int(expected.hit), int(got.hit));
-  if (expected.hit && got.hit) {
-    m.exact("instanceIndex", expected.instanceIndex, got.instanceIndex);
-    m.exact("instanceCustomIndex", expected.instanceCustomIndex, got.instanceCustomIndex);
-    m.exact("geometryIndex", expected.geometryIndex, got.geometryIndex);
-    m.exact("primitiveIndex", expected.primitiveIndex, got.primitiveIndex);
-    m.exact("hitKind", expected.hitKind, got.hitKind);
-    m.exact("sbtRecordIndex", expected.sbtRecordIndex, got.sbtRecordIndex);
-    m.near("t", expected.t, got.t, tol.t);
-    for (uint32_t i = 0; i < expected.attributeCount && i < 4; ++i)
-      m.near("attributes[" + std::to_string(i) + "]", expected.attributes[i], got.attributes[i], tol.attributes[i]);
-    static const char* const axis[] = {"x", "y", "z"};
-    for (int i = 0; i < 3; ++i) {
-      m.near(std::string("objectOrigin.") + axis[i], expected.objectOrigin[i], got.objectOrigin[i], tol.objectOrigin[i]);
-      m.near(std::string("objectDirection.") + axis[i], expected.objectDirection[i], got.objectDirection[i],
-             tol.objectDirection[i]);
+  const bool hits = expected.hit && got.hit, misses = !expected.hit && !got.hit;
+  forEachHitField([&](const auto& f) {
+    if constexpr (kIsFloatField<std::decay_t<decltype(f)>>) {
+      if (!hits) return;
+      for (size_t k = 0; k < componentsOf(f, expected); ++k)
+        m.near(componentName(f.name, expected.*f.member, k), component(expected.*f.member, k),
+               component(got.*f.member, k), component(tol.*f.tolerance, k));
+    } else if (f.role == FieldRole::Kind || (f.role == FieldRole::Index && hits) ||
+               (f.role == FieldRole::Miss && misses)) {
+      m.exact(f.name, expected.*f.member, got.*f.member);
     }
-    for (int col = 0; col < 4; ++col) {
-      for (int row = 0; row < 3; ++row) {
-        const std::string at = "[" + std::to_string(col) + "][" + std::to_string(row) + "]";
-        m.near("objectToWorld" + at, expected.objectToWorld[col][row], got.objectToWorld[col][row],
-               tol.objectToWorld[col][row]);
-        m.near("worldToObject" + at, expected.worldToObject[col][row], got.worldToObject[col][row],
-               tol.worldToObject[col][row]);
-      }
-    }
-  } else if (!expected.hit && !got.hit) {
-    m.exact("missIndex", expected.missIndex, got.missIndex);
-  }
+  });
   if (m.any() && why) *why = m.text();
   return !m.any();
 }
 
-bool matchesAny(const Scene& scene, const Ray& ray, const RayOutcome& outcome, const HitRecord& got,
-                std::string* why) {
+std::optional<size_t> firstMatch(const std::vector<HitRecord>& outcomes, const std::vector<Tolerances>& tolerances,
+                                 const HitRecord& got, std::string* why) {
   std::string all;
-  for (size_t i = 0; i < outcome.acceptable.size(); ++i) {
-    const HitRecord& expected = outcome.acceptable[i];
+  for (size_t i = 0; i < outcomes.size(); ++i) {
     std::string reason;
-    if (matches(expected, got, tolerancesFor(scene, ray, expected), &reason)) return true;
+    if (matches(outcomes[i], got, tolerances.at(i), &reason)) return i;
     all += (i ? " | outcome " : "outcome ") + std::to_string(i) + ": " + reason;
   }
   if (why) *why = all;
-  return false;
+  return std::nullopt;
+}
+
+bool matchesAny(const Scene& scene, const Ray& ray, const RayOutcome& outcome, const HitRecord& got,
+                std::string* why) {
+  std::vector<Tolerances> tolerances;
+  for (const HitRecord& expected : outcome.acceptable) tolerances.push_back(tolerancesFor(scene, ray, expected));
+  return firstMatch(outcome.acceptable, tolerances, got, why).has_value();
 }
 
 }  // namespace ser

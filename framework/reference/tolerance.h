@@ -3,7 +3,9 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <glm/mat4x3.hpp>
 #include <glm/vec3.hpp>
@@ -27,13 +29,19 @@ struct Tolerances {
 // zero. Throws std::out_of_range if `expected` names a primitive the scene lacks.
 Tolerances tolerancesFor(const Scene& scene, const Ray& ray, const HitRecord& expected);
 
-// Whether `got` is `expected` within `tol`: hit/miss, the miss index, every integer field exactly, every
-// float field within its bound (attributes up to expected.attributeCount). On mismatch, when why is given,
-// it receives every mismatching field as "field: expected E, got G (tolerance T)", joined by "; ".
+// Whether `got` is `expected` within `tol` (the fields of hit_fields.h): hit/miss, the miss index of two
+// misses, every index of two hits exactly and every float component within its bound (attributes up to
+// expected.attributeCount). On mismatch, when why is given, it receives every mismatching component as
+// "name: expected E, got G (tolerance T)" (hit_fields.h's names), joined by "; ".
 bool matches(const HitRecord& expected, const HitRecord& got, const Tolerances& tol, std::string* why);
 
-// Whether `got` matches any acceptable outcome of `outcome` (traceReference(scene, ray)). On failure why
-// lists, per acceptable outcome, the reason it did not match.
+// The first of `outcomes` that `got` matches within its bound (tolerances[k] for outcomes[k]). On failure
+// why lists, per outcome, the reason it did not match ("outcome 0: ... | outcome 1: ...").
+std::optional<size_t> firstMatch(const std::vector<HitRecord>& outcomes, const std::vector<Tolerances>& tolerances,
+                                 const HitRecord& got, std::string* why);
+
+// Whether `got` matches any acceptable outcome of `outcome` (traceReference(scene, ray)), with the bounds
+// of tolerancesFor: firstMatch.
 bool matchesAny(const Scene& scene, const Ray& ray, const RayOutcome& outcome, const HitRecord& got,
                 std::string* why);
 

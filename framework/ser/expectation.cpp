@@ -91,7 +91,8 @@ RayExpectation expectationFor(const ProbeKey& key, const Scene& scene, size_t i,
   RayExpectation e;
   probeCondition(key.stage, ray, outcome, e.probed, e.mayProbe);
   // An NV hit object carries no ray flags (NV has no flags getter, and its record-miss and record-hit take
-  // none): what an executed shader sees in gl_IncomingRayFlagsEXT is not defined there (the H100 gives 0).
+  // none): what an executed shader sees in gl_IncomingRayFlagsEXT is not defined there (README, "Driver and
+  // compiler issues found").
   e.flagsEncoded = key.dialect == Dialect::Ext;
   switch (key.construct) {
     case Construct::RecordEmpty: e.kind = ObjectKind::Empty; return e;
@@ -125,12 +126,17 @@ RayExpectation expectationFor(const ProbeKey& key, const Scene& scene, size_t i,
   for (size_t k = 0; k < outcome.acceptable.size() && !found; ++k)
     if (sameOutcome(outcome.acceptable[k], identity)) { chosen = k; found = true; }
   e.expected = outcome.acceptable[chosen];
+  e.tol = expected.tolerances.at(chosen);
   if (!found)
-    for (const HitRecord& v : outcome.watertightnessViolations)
-      if (sameOutcome(v, identity)) { e.expected = v; e.leak = true; break; }
+    for (size_t v = 0; v < outcome.watertightnessViolations.size(); ++v)
+      if (sameOutcome(outcome.watertightnessViolations[v], identity)) {
+        e.expected = outcome.watertightnessViolations[v];
+        e.tol = expected.violationTolerances.at(v);
+        e.leak = true;
+        break;
+      }
   if (e.expected.hit) {
     e.kind = ObjectKind::Hit;
-    e.tol = e.leak ? tolerancesFor(scene, ray, e.expected) : expected.tolerances.at(chosen);
   } else {
     e.kind = ObjectKind::Miss;
     e.tMax = ray.tMax;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "framework/capture/ray_builtins.h"
+#include "framework/compare/hit_fields_check.h"
 #include "framework/reference/outcome.h"
 
 namespace ser {
@@ -15,25 +16,15 @@ void exact3(Expectations& e, size_t i, const char* field, const glm::vec3& want,
   for (int k = 0; k < 3; ++k) e.bitExact(i, std::string(field) + "[" + std::to_string(k) + "]", want[k], got[k]);
 }
 
-double maxNorm(const glm::dvec3& v) { return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}); }
-
-// Error statistics use the field's magnitude scale (error_stats.h): the max norm of the vector or column.
-void near3(Expectations& e, ErrorStats& s, size_t i, const char* field, const glm::dvec3& want, const glm::vec3& got,
-           const glm::dvec3& tol) {
-  for (int k = 0; k < 3; ++k) {
-    e.near(i, std::string(field) + "[" + std::to_string(k) + "]", want[k], got[k], tol[k]);
-    s.add(field, want[k], got[k], tol[k], maxNorm(want));
-  }
+// A float field of the hit (hit_fields.h): within its bound, its error on the field's scale.
+template <typename T>
+void nearField(const CheckInput& in, Expectations& e, ErrorStats& s, const FloatField<T>& f) {
+  checkField(e, s, in.index, f, in.expect.expected, in.gotHit, in.expect.tol);
 }
 
-void nearMatrix(Expectations& e, ErrorStats& s, size_t i, const char* field, const glm::dmat4x3& want,
-                const glm::mat4x3& got, const glm::dmat4x3& tol) {
-  for (int c = 0; c < 4; ++c)
-    for (int k = 0; k < 3; ++k) {
-      e.near(i, std::string(field) + "[" + std::to_string(c) + "][" + std::to_string(k) + "]", want[c][k], got[c][k],
-             tol[c][k]);
-      s.add(field, want[c][k], got[c][k], tol[c][k], maxNorm(want[c]));
-    }
+// An index of the hit (hit_fields.h): exact.
+void exactField(const CheckInput& in, Expectations& e, const ExactField<uint32_t>& f) {
+  e.equal(in.index, f.name, in.expect.expected.*f.member, in.gotHit.*f.member);
 }
 
 uint32_t expectedRecord(const RayExpectation& x) {
@@ -98,30 +89,22 @@ std::vector<Getter> makeGetters() {
          if (x.kind == ObjectKind::Miss || x.exactTMax) {
            e.bitExact(in.index, "tMax", x.tMax, in.got.tMax);
          } else {  // a traced hit: tMax is the hit's t
-           e.near(in.index, "tMax", x.expected.t, in.got.tMax, x.tol.t);
-           s.add("t", x.expected.t, in.got.tMax, x.tol.t, std::fabs(x.expected.t));
+           nearField(in, e, s, kTField);
          }
        }},
       {"ray_flags", kHitKind | kMissKind, true, [](const CheckInput& in, Expectations& e, ErrorStats&) { e.equalHex(in.index, "ray flags", in.ray.flags, in.got.rayFlags); }},
       {"world_ray_origin", kHitKind | kMissKind, false, [](const CheckInput& in, Expectations& e, ErrorStats&) { exact3(e, in.index, "world origin", in.ray.origin, in.got.worldOrigin); }},
       {"world_ray_direction", kHitKind | kMissKind, false, [](const CheckInput& in, Expectations& e, ErrorStats&) { exact3(e, in.index, "world direction", in.ray.direction, in.got.worldDirection); }},
-      {"object_ray_origin", kHitKind, false, [](const CheckInput& in, Expectations& e, ErrorStats& s) { near3(e, s, in.index, "object_origin", in.expect.expected.objectOrigin, in.got.objectOrigin, in.expect.tol.objectOrigin); }},
-      {"object_ray_direction", kHitKind, false, [](const CheckInput& in, Expectations& e, ErrorStats& s) { near3(e, s, in.index, "object_direction", in.expect.expected.objectDirection, in.got.objectDirection, in.expect.tol.objectDirection); }},
-      {"object_to_world", kHitKind, false, [](const CheckInput& in, Expectations& e, ErrorStats& s) { nearMatrix(e, s, in.index, "object_to_world", in.expect.expected.objectToWorld, in.got.objectToWorld, in.expect.tol.objectToWorld); }},
-      {"world_to_object", kHitKind, false, [](const CheckInput& in, Expectations& e, ErrorStats& s) { nearMatrix(e, s, in.index, "world_to_object", in.expect.expected.worldToObject, in.got.worldToObject, in.expect.tol.worldToObject); }},
-      {"instance_custom_index", kHitKind, false, [](const CheckInput& in, Expectations& e, ErrorStats&) { e.equalHex(in.index, "instance custom index", in.expect.expected.instanceCustomIndex, in.got.instanceCustomIndex); }},
-      {"instance_id", kHitKind, false, [](const CheckInput& in, Expectations& e, ErrorStats&) { e.equal(in.index, "instance id", in.expect.expected.instanceIndex, in.got.instanceId); }},
-      {"geometry_index", kHitKind, false, [](const CheckInput& in, Expectations& e, ErrorStats&) { e.equal(in.index, "geometry index", in.expect.expected.geometryIndex, in.got.geometryIndex); }},
-      {"primitive_index", kHitKind, false, [](const CheckInput& in, Expectations& e, ErrorStats&) { e.equal(in.index, "primitive index", in.expect.expected.primitiveIndex, in.got.primitiveIndex); }},
-      {"hit_kind", kHitKind, false, [](const CheckInput& in, Expectations& e, ErrorStats&) { e.equalHex(in.index, "hit kind", in.expect.expected.hitKind, in.got.hitKind); }},
-      {"attributes", kHitKind, false, [](const CheckInput& in, Expectations& e, ErrorStats& s) {
-         const HitRecord& x = in.expect.expected;
-         for (uint32_t k = 0; k < x.attributeCount; ++k) {
-           e.near(in.index, "attribute[" + std::to_string(k) + "]", x.attributes[k], in.got.attributes[k], in.expect.tol.attributes[k]);
-           s.add(x.triangle ? "barycentrics" : "sphere_normal", x.attributes[k], in.got.attributes[k],
-                 in.expect.tol.attributes[k], 1.0);
-         }
-       }},
+      {"object_ray_origin", kHitKind, false, [](const CheckInput& in, Expectations& e, ErrorStats& s) { nearField(in, e, s, kObjectOriginField); }},
+      {"object_ray_direction", kHitKind, false, [](const CheckInput& in, Expectations& e, ErrorStats& s) { nearField(in, e, s, kObjectDirectionField); }},
+      {"object_to_world", kHitKind, false, [](const CheckInput& in, Expectations& e, ErrorStats& s) { nearField(in, e, s, kObjectToWorldField); }},
+      {"world_to_object", kHitKind, false, [](const CheckInput& in, Expectations& e, ErrorStats& s) { nearField(in, e, s, kWorldToObjectField); }},
+      {"instance_custom_index", kHitKind, false, [](const CheckInput& in, Expectations& e, ErrorStats&) { exactField(in, e, kInstanceCustomIndexField); }},
+      {"instance_id", kHitKind, false, [](const CheckInput& in, Expectations& e, ErrorStats&) { exactField(in, e, kInstanceIndexField); }},
+      {"geometry_index", kHitKind, false, [](const CheckInput& in, Expectations& e, ErrorStats&) { exactField(in, e, kGeometryIndexField); }},
+      {"primitive_index", kHitKind, false, [](const CheckInput& in, Expectations& e, ErrorStats&) { exactField(in, e, kPrimitiveIndexField); }},
+      {"hit_kind", kHitKind, false, [](const CheckInput& in, Expectations& e, ErrorStats&) { exactField(in, e, kHitKindField); }},
+      {"attributes", kHitKind, false, [](const CheckInput& in, Expectations& e, ErrorStats& s) { nearField(in, e, s, kAttributesField); }},
       {"shader_binding_table_record_index", kHitKind | kMissKind, false, [](const CheckInput& in, Expectations& e, ErrorStats&) { e.equal(in.index, "SBT record index", expectedRecord(in.expect), in.got.sbtRecordIndex); }},
       {"shader_record_buffer_handle", kHitKind | kMissKind, false, [](const CheckInput& in, Expectations& e, ErrorStats&) { e.equal(in.index, "record id read through the handle", expectedRecord(in.expect), in.got.shaderRecordId); }},
       {"execute", kAllKinds, false, checkExecute},
@@ -151,6 +134,26 @@ const Getter& bothPayloadsCheck() {
     for (uint32_t k = 0; k < 4; ++k) e.equalHex(in.index, what[k], livePayloadWord(i, k), in.got.livePayloads[k]);
   }};
   return check;
+}
+
+HitRecord toHitRecord(const HitObjectRecord& g, bool triangle) {
+  HitRecord h;
+  h.hit = (g.state & kStateHit) != 0;
+  h.t = g.tMax;  // hitObjectGetRayTMax: a hit's t
+  h.instanceIndex = g.instanceId;
+  h.instanceCustomIndex = g.instanceCustomIndex;
+  h.geometryIndex = g.geometryIndex;
+  h.primitiveIndex = g.primitiveIndex;
+  h.hitKind = g.hitKind;
+  h.sbtRecordIndex = g.sbtRecordIndex;
+  h.triangle = triangle;
+  h.objectOrigin = glm::dvec3(g.objectOrigin);
+  h.objectDirection = glm::dvec3(g.objectDirection);
+  h.objectToWorld = glm::dmat4x3(g.objectToWorld);
+  h.worldToObject = glm::dmat4x3(g.worldToObject);
+  h.attributeCount = triangle ? 2 : 3;
+  for (uint32_t k = 0; k < 4; ++k) h.attributes[k] = g.attributes[k];
+  return h;
 }
 
 unsigned kindBit(ObjectKind k) {

@@ -19,6 +19,7 @@ struct CheckInput {
   const Ray& ray;
   const RayExpectation& expect;
   const HitObjectRecord& got;
+  const HitRecord& gotHit;  // got as a HitRecord (toHitRecord), for the fields of hit_fields.h
   const CaptureRecord& executed;
 };
 
@@ -35,5 +36,8 @@ const Getter& secondHitObjectCheck();
 // ProbeReorder::BothPayloads: the words of both payloads after the reorder.
 const Getter& bothPayloadsCheck();
 unsigned kindBit(ObjectKind k);
+// What the getters returned as a HitRecord: t is hitObjectGetRayTMax (a hit's t); the attributes are
+// barycentrics (2) for a triangle, the sphere program's normal (3) otherwise.
+HitRecord toHitRecord(const HitObjectRecord& got, bool triangle);
 
 }  // namespace ser

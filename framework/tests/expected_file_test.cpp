@@ -58,9 +58,12 @@ void expectSame(const ExpectedScene& a, const ExpectedScene& b) {
       EXPECT_TRUE(same(x.tolerances[k], y.tolerances[k])) << a.scene << " ray " << i << " outcome " << k;
     }
     ASSERT_EQ(x.outcome.watertightnessViolations.size(), y.outcome.watertightnessViolations.size());
-    for (size_t k = 0; k < x.outcome.watertightnessViolations.size(); ++k)
+    ASSERT_EQ(x.violationTolerances.size(), y.violationTolerances.size());
+    for (size_t k = 0; k < x.outcome.watertightnessViolations.size(); ++k) {
       EXPECT_TRUE(same(x.outcome.watertightnessViolations[k], y.outcome.watertightnessViolations[k]))
           << a.scene << " ray " << i << " violation " << k;
+      EXPECT_TRUE(same(x.violationTolerances[k], y.violationTolerances[k])) << a.scene << " ray " << i << " violation " << k;
+    }
   }
 }
 
@@ -101,7 +104,7 @@ ExpectedScene awkward() {
       for (int c = 0; c < 4; ++c) t.objectToWorld[c] = {next(), next(), next()}, t.worldToObject[c] = {next(), next(), next()};
       r.outcome.acceptable.push_back(h);
       r.tolerances.push_back(t);
-      if (k == 1) r.outcome.watertightnessViolations.push_back(h);
+      if (k == 1) r.outcome.watertightnessViolations.push_back(h), r.violationTolerances.push_back(t);
     }
     r.outcome.ambiguity = i ? "edge \"e\"\tbetween\n0 and 1" : "";
     e.rays.push_back(r);
@@ -131,13 +134,20 @@ TEST(Expected, EveryLibrarySceneRoundTripsBitExactly) {
 
 TEST(Expected, HeaderAndFieldOrderAreFixed) {
   const std::string text = formatExpected(awkward());
-  EXPECT_EQ(text.substr(0, text.find('\n')), R"({"format":1,"scene":"awkward","rays":3,"fingerprint":"fedcba9876543210"})");
+  EXPECT_EQ(text.substr(0, text.find('\n')), R"({"format":2,"scene":"awkward","rays":3,"fingerprint":"fedcba9876543210"})");
   const std::string ray0 = text.substr(text.find('\n') + 1);
   const std::string start =
       R"({"ray":0,"ambiguity":"","acceptable":[{"hit":true,"miss_index":65535,"t":-0.0,"instance_index":4294967295,)"
       R"("instance_custom_index":16777215,"geometry_index":7,"primitive_index":123456,"hit_kind":255,)"
       R"("sbt_record_index":3,"triangle":true,"object_origin":[0.1,0.3333333333333333,5e-324],)";
   EXPECT_EQ(ray0.substr(0, start.size()), start);
+  // The bounds in the float fields' order (hit_fields.h), the attributes' last.
+  const size_t tol = ray0.find(R"("tolerances":{)");
+  ASSERT_NE(tol, std::string::npos);
+  const std::string keys = ray0.substr(tol, ray0.find('}', tol) - tol);
+  const std::vector<std::string> order = {"\"t\":", "\"object_origin\":", "\"object_direction\":",
+                                          "\"object_to_world\":", "\"world_to_object\":", "\"attributes\":"};
+  for (size_t k = 1; k < order.size(); ++k) EXPECT_LT(keys.find(order[k - 1]), keys.find(order[k])) << order[k];
 }
 
 Scene tinyScene(const std::string& name) {
@@ -217,7 +227,7 @@ TEST(Expected, MalformedHeader) {
   EXPECT_EQ(errorOf(""), "x.jsonl:1: empty file, expected the header line");
   EXPECT_EQ(errorOf("{\"format\":1,\n"), "x.jsonl:1: not valid JSON (column 13)");
   EXPECT_EQ(errorOf("[1,2]\n"), "x.jsonl:1: the line is an array, expected an object");
-  EXPECT_EQ(errorOf(replaced(valid(), "\"format\":1", "\"format\":2")), "x.jsonl:1: format 2, this build reads format 1");
+  EXPECT_EQ(errorOf(replaced(valid(), "\"format\":2", "\"format\":1")), "x.jsonl:1: format 1, this build reads format 2");
   EXPECT_EQ(errorOf(replaced(valid(), "\"scene\":\"tiny\",", "")), "x.jsonl:1: missing key \"scene\"");
   EXPECT_EQ(errorOf(replaced(valid(), "\"rays\":2", "\"rays\":\"2\"")),
             "x.jsonl:1: \"rays\" is a string, expected an unsigned 32-bit integer");
@@ -265,6 +275,13 @@ TEST(Expected, MalformedRay) {
             "x.jsonl:3: \"watertightness_violations\" is an object, expected an array");
   EXPECT_EQ(errorOf(h + r0 + replaced(r1, "\"watertightness_violations\":[]", "\"watertightness_violations\":[3]")),
             "x.jsonl:3: \"watertightness_violations[0]\" is a number, expected an object");
+  // A violation carries its bounds like an acceptable outcome.
+  const std::string outcome = r1.substr(r1.find("[{") + 1, r1.find("],\"watertightness") - r1.find("[{") - 1);
+  const std::string bare = outcome.substr(0, outcome.find(",\"tolerances\"")) + "}";
+  EXPECT_EQ(errorOf(h + r0 + replaced(r1, "\"watertightness_violations\":[]", "\"watertightness_violations\":[" + bare + "]")),
+            "x.jsonl:3: missing key \"watertightness_violations[0].tolerances\"");
+  EXPECT_EQ(errorOf(h + r0 + replaced(r1, "\"watertightness_violations\":[]", "\"watertightness_violations\":[" + outcome + "]")),
+            "(no error)");
 }
 
 // ---- expectedFor: where the files are and what it refuses ----
@@ -319,6 +336,18 @@ TEST_F(ExpectedDir, FileOfAnotherScene) {
   EXPECT_EQ(errorFor(tinyScene("expected_test_other")),
             (dir_ / "expected_test_other.jsonl").string() +
                 ":1: generated for a different version of scene expected_test_other; run runner/expected");
+}
+
+TEST_F(ExpectedDir, LookupGivesTheErrorInsteadOfThrowing) {
+  const ExpectedLookup& missing = lookupExpected(tinyScene("expected_test_lookup_missing"));
+  EXPECT_EQ(missing.expected, nullptr);
+  EXPECT_EQ(missing.error, (dir_ / "expected_test_lookup_missing.jsonl").string() + ": missing; run runner/expected");
+  const Scene s = tinyScene("expected_test_lookup_found");
+  write("expected_test_lookup_found.jsonl", expectedText(s));
+  const ExpectedLookup& found = lookupExpected(s);
+  ASSERT_NE(found.expected, nullptr);
+  EXPECT_EQ(found.error, "");
+  EXPECT_EQ(&expectedFor(s), found.expected);
 }
 
 TEST_F(ExpectedDir, MalformedFileNamesItsLine) {

@@ -69,7 +69,7 @@ TEST(Matches, IntegerFieldsAreExact) {
   got.sbtRecordIndex = 3;
   std::string why;
   EXPECT_FALSE(matches(f.expected, got, f.tol, &why));
-  EXPECT_EQ(why, "hitKind: expected 254, got 255 (tolerance 0); sbtRecordIndex: expected 0, got 3 (tolerance 0)");
+  EXPECT_EQ(why, "hit_kind: expected 254, got 255 (tolerance 0); sbt_record_index: expected 0, got 3 (tolerance 0)");
 }
 
 TEST(Matches, SwappedBarycentricsFail) {
@@ -95,7 +95,7 @@ TEST(Matches, MissesCompareTheMissIndex) {
   g.missIndex = 3;
   std::string why;
   EXPECT_FALSE(matches(e, g, Tolerances{}, &why));
-  EXPECT_EQ(why, "missIndex: expected 2, got 3 (tolerance 0)");
+  EXPECT_EQ(why, "miss_index: expected 2, got 3 (tolerance 0)");
   g.missIndex = 2;
   EXPECT_TRUE(matches(e, g, Tolerances{}, &why));
   g.hit = true;
