@@ -20,14 +20,6 @@ const char* activityModeName(ActivityMode m) {
 
 bool activityModeUsesSer(ActivityMode m) { return m != ActivityMode::Plain; }
 
-uint32_t activityMaterial(uint32_t instance) { return pcgHash(instance ^ 0xA5A5u) % kActivityMaterials; }
-
-uint32_t activityExpectedKey(uint32_t ray) {
-  const uint32_t h = pcgHash(ray);
-  if (((h >> 16) & 7u) == 0) return kActivityMissKey;
-  return activityMaterial(h % kActivityInstances);
-}
-
 const Scene& activityScene() {
   static const Scene scene = [] {
     Scene s;
@@ -49,29 +41,14 @@ const Scene& activityScene() {
   return scene;
 }
 
-namespace {
-
-std::string reorderCode(ActivityMode m) {
-  const std::string bits = std::to_string(kActivityHintBits) + "u";
-  switch (m) {
-    case ActivityMode::Plain: return "";
-    case ActivityMode::HitObject: return "reorderThread(h);";
-    case ActivityMode::HitObjectHint: return "reorderThread(h, key, " + bits + ");";
-    case ActivityMode::HintOnly: return "reorderThread(key, " + bits + ");";
-  }
-  return "";
-}
-
-}  // namespace
-
 RayProgram activityProgram(Dialect dialect, ActivityMode mode, bool record) {
   const bool ser = activityModeUsesSer(mode);
   RayProgram p;
+  // The mode is chosen by name in the shader (MODE_<activityModeName>).
   p.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "ser_activity.rgen",
               {{"DIALECT", dialect == Dialect::Ext ? "EXT" : "NV"},
-               {"SER", ser ? "1" : "0"},
-               {"RECORD", record && ser ? "1" : "0"},
-               {"REORDER", reorderCode(mode)}}};
+               {"MODE", activityModeName(mode)},
+               {"RECORD", record && ser ? "1" : "0"}}};
   p.miss = {{VK_SHADER_STAGE_MISS_BIT_KHR, "ser_activity.rmiss", {}}};
   for (uint32_t m = 0; m < kActivityMaterials; ++m)
     p.hitGroups.push_back({ShaderModule{VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "ser_activity.rchit", {{"MATERIAL", std::to_string(m)}}}});

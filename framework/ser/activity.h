@@ -13,6 +13,7 @@
 #include "framework/scene/scene.h"
 #include "framework/engine/ray_dispatch.h"
 #include "framework/ser/probe.h"
+#include "shaders/ser_activity.h"
 
 namespace ser {
 
@@ -26,27 +27,10 @@ enum class ActivityMode {
 const char* activityModeName(ActivityMode m);  // "plain", "hit_object", "hit_object_hint", "hint_only"
 bool activityModeUsesSer(ActivityMode m);
 
-// Mirrors of shaders/ser_activity.glsl.
-inline constexpr uint32_t kActivityGridSide = 16;
-inline constexpr uint32_t kActivityInstances = kActivityGridSide * kActivityGridSide;
-inline constexpr uint32_t kActivityMaterials = 8;
-inline constexpr uint32_t kActivityMissKey = kActivityMaterials;
-inline constexpr uint32_t kActivityWords = 17;  // per invocation, when recording
-inline constexpr uint32_t kActivityHintBits = 4;  // keys 0..8 fit
+// The scene's numbers, the record's words (kAct*), activityMaterial and activityExpectedKey (the key ray i
+// carries: its target instance's material, or kActivityMissKey for a miss ray): shaders/ser_activity.h.
 static_assert(kActivityMissKey < (1u << kActivityHintBits));
 
-// Words of one invocation's activity record: a side's five fields at its base + field. Sides: 0 just after the
-// trace (before reorderThread), kActAfter after reorderThread, kActBeforeTrace at launch, before the trace
-// (the key then comes from the ray's target, as activityExpectedKey computes it). In EXT the trace is itself a
-// repack point (the Vulkan ray tracing chapter lists OpHitObjectTraceRayEXT among the invocation repack
-// instructions; OpHitObjectTraceRayNV is not listed), so coherence may already change there.
-enum ActivityWord : uint32_t { kActKey = 0, kActSubgroup = 1, kActLane = 2, kActLanes = 3, kActDistinct = 4,
-                               kActAfter = 5, kActExecutedKey = 10, kActDone = 11, kActBeforeTrace = 12 };
-
-// The CPU mirror of ser_activity.glsl (its hash is pcgHash, shaders/pcg_hash.h).
-uint32_t activityMaterial(uint32_t instance);
-// The key ray i carries: its target instance's material, or kActivityMissKey for a miss ray.
-uint32_t activityExpectedKey(uint32_t ray);
 // The scene (geometry and instances; rays are made in the shader from the launch index).
 const Scene& activityScene();
 
