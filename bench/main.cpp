@@ -179,7 +179,7 @@ int main(int argc, char** argv) {
   app.add_option("--repeats", o.repeats, "timed runs per mode and size; the median is reported (default 15)")
       ->check(CLI::Range(1u, 10000u));
   app.add_option("--warmup", o.warmup, "untimed runs before them (default 3)")->check(CLI::Range(0u, 1000u));
-  app.add_option("--device", o.device, "device index or name substring (default: the first device)");
+  app.add_option("--device", o.device, "device index, UUID, PCI address or name substring (default: the first device)");
   app.add_option("--json", o.json, "also write the figures (every sample) to FILE as JSON");
   app.add_option("--validation", o.validation, "Khronos validation layer: on or off (default off: it distorts timings)")
       ->check(CLI::IsMember({"on", "off"}));

@@ -136,7 +136,7 @@ int main(int argc, char** argv) {
   app.add_option("--caselist", caselists, "run only the cases named in FILE, one per line (repeatable)")
       ->type_name("FILE");
   app.add_option("--shard", shard, "run shard I of N (1 <= I <= N): a stable split by case name")->type_name("I/N");
-  app.add_option("--device", device, "physical device: index, or a substring of its name (default: the first)");
+  app.add_option("--device", device, "physical device: index, UUID, PCI address (domain:bus:device.function) or a substring of its name (default: the first)");
   app.add_option("--json", outputs.json, "write the results (device report, cases, summary) to this file");
   app.add_option("--junit", outputs.junit, "write JUnit XML results to this file");
   app.add_option("--html", outputs.html, "write an HTML report, DIR/index.html")->type_name("DIR");

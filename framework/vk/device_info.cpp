@@ -1,5 +1,6 @@
 #include "framework/vk/device_info.h"
 
+#include <cstdio>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -42,8 +43,13 @@ DeviceInfo queryDeviceInfo(VkPhysicalDevice device, uint32_t index) {
       VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_INVOCATION_REORDER_PROPERTIES_EXT};
   VkPhysicalDeviceRayTracingInvocationReorderPropertiesNV serNv{
       VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_INVOCATION_REORDER_PROPERTIES_NV};
+  VkPhysicalDeviceIDProperties id{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ID_PROPERTIES};
+  VkPhysicalDevicePCIBusInfoPropertiesEXT pci{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PCI_BUS_INFO_PROPERTIES_EXT};
   chain(props, driver);
   chain(props, subgroup);
+  chain(props, id);
+  const bool hasPci = info.hasExtension(VK_EXT_PCI_BUS_INFO_EXTENSION_NAME);
+  if (hasPci) chain(props, pci);
   const bool hasRt = info.hasExtension(VK_KHR_RAY_TRACING_PIPELINE_EXTENSION_NAME);
   const bool hasSerExt = info.hasExtension(VK_EXT_RAY_TRACING_INVOCATION_REORDER_EXTENSION_NAME);
   const bool hasSerNv = info.hasExtension(VK_NV_RAY_TRACING_INVOCATION_REORDER_EXTENSION_NAME);
@@ -61,6 +67,8 @@ DeviceInfo queryDeviceInfo(VkPhysicalDevice device, uint32_t index) {
   info.apiVersion = props.properties.apiVersion;
   info.vendorId = props.properties.vendorID;
   info.deviceId = props.properties.deviceID;
+  info.uuid = formatUuid(id.deviceUUID);
+  if (hasPci) info.pciBus = formatPciBus(pci.pciDomain, pci.pciBus, pci.pciDevice, pci.pciFunction);
   info.subgroupSize = subgroup.subgroupSize;
   info.subgroupStages = subgroup.supportedStages;
   info.subgroupOperations = subgroup.supportedOperations;
@@ -182,9 +190,28 @@ nlohmann::json serJson(const std::optional<SerInfo>& ser) {
 
 }  // namespace
 
+std::string formatUuid(const uint8_t (&uuid)[VK_UUID_SIZE]) {
+  static_assert(VK_UUID_SIZE == 16);
+  std::string s;
+  char hexByte[3];
+  for (size_t i = 0; i < VK_UUID_SIZE; ++i) {
+    if (i == 4 || i == 6 || i == 8 || i == 10) s += '-';
+    std::snprintf(hexByte, sizeof hexByte, "%02x", uuid[i]);
+    s += hexByte;
+  }
+  return s;
+}
+
+std::string formatPciBus(uint32_t domain, uint32_t bus, uint32_t device, uint32_t function) {
+  char t[32];
+  std::snprintf(t, sizeof t, "%04x:%02x:%02x.%x", domain, bus, device, function);
+  return t;
+}
+
 std::string formatDeviceReport(const DeviceInfo& d) {
   std::ostringstream o;
   o << "Device " << d.index << ": " << d.name << "\n"
+    << "  identity:             UUID " << d.uuid << (d.pciBus.empty() ? "" : ", PCI " + d.pciBus) << "\n"
     << "  driver:               " << d.driverName << " " << d.driverInfo << " (version "
     << d.driverVersionString() << ")\n"
     << "  Vulkan:               " << d.apiVersionString() << "\n"
@@ -210,6 +237,8 @@ nlohmann::json deviceReportJson(const DeviceInfo& d) {
                       {"vulkan_version", d.apiVersionString()},
                       {"vendor_id", d.vendorId},
                       {"device_id", d.deviceId},
+                      {"uuid", d.uuid},
+                      {"pci_bus", d.pciBus},
                       {"subgroup_size", d.subgroupSize},
                       {"ray_tracing_pipeline", d.supported.has(Feature::RayTracingPipeline)},
                       {"ray_query", d.supported.has(Feature::RayQuery)},

@@ -47,6 +47,11 @@ struct DeviceInfo {
   uint32_t apiVersion = 0;
   uint32_t vendorId = 0;
   uint32_t deviceId = 0;
+  // Which card this is when several are identical (one shard per GPU): VkPhysicalDeviceIDProperties::deviceUUID
+  // as 8-4-4-4-12 hex digits, and the PCI address "domain:bus:device.function" where VK_EXT_pci_bus_info is
+  // exposed (empty otherwise). --device takes either (VulkanInstance::select).
+  std::string uuid;
+  std::string pciBus;
   uint32_t subgroupSize = 0;
   VkShaderStageFlags subgroupStages = 0;            // where subgroup operations are supported
   VkSubgroupFeatureFlags subgroupOperations = 0;
@@ -67,6 +72,10 @@ struct DeviceInfo {
 };
 
 DeviceInfo queryDeviceInfo(VkPhysicalDevice device, uint32_t index);
+
+// "xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx" of a VK_UUID_SIZE-byte UUID; "0000:17:00.0" of a PCI address.
+std::string formatUuid(const uint8_t (&uuid)[VK_UUID_SIZE]);
+std::string formatPciBus(uint32_t domain, uint32_t bus, uint32_t device, uint32_t function);
 
 // The report printed before a run and stored in the results: identity plus every SER-relevant fact.
 std::string formatDeviceReport(const DeviceInfo& info);

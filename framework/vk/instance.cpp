@@ -141,10 +141,14 @@ const DeviceInfo& VulkanInstance::select(const std::string& selector) const {
     const auto [end, ec] = std::from_chars(selector.data(), selector.data() + selector.size(), index);
     if (ec == std::errc() && end == selector.data() + selector.size() && index < devices_.size()) return devices_[index];
   }
+  // A UUID or PCI address names one card exactly, also among identical ones (one shard per GPU).
+  for (const DeviceInfo& d : devices_)
+    if (lower(selector) == d.uuid || (!d.pciBus.empty() && lower(selector) == d.pciBus)) return d;
   for (const DeviceInfo& d : devices_)
     if (lower(d.name).find(lower(selector)) != std::string::npos) return d;
   std::string names;
-  for (const DeviceInfo& d : devices_) names += "\n  " + std::to_string(d.index) + ": " + d.name;
+  for (const DeviceInfo& d : devices_)
+    names += "\n  " + std::to_string(d.index) + ": " + d.name + " (UUID " + d.uuid + (d.pciBus.empty() ? "" : ", PCI " + d.pciBus) + ")";
   throw NoDeviceError("no Vulkan device matches --device '" + selector + "'; devices found:" + names);
 }
 

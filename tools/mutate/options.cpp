@@ -47,7 +47,7 @@ std::optional<int> parseOptions(int argc, char** argv, Options& o) {
   app.add_option("--operators", o.operators,
                  "operators, as FAMILY:NAME patterns, comma-separated, e.g. 'builtin.*', 'execute.*', 'float.ulp:4ulp' "
                  "(default *; mutator.h lists them)");
-  app.add_option("--device", o.device, "physical device: index or substring of its name (default: the first)");
+  app.add_option("--device", o.device, "physical device: index, UUID, PCI address or substring of its name (default: the first)");
   app.add_option("--ser-emulation", o.serEmulation,
                  "VK_LAYER_SER_emulation: off (default: SER cases run only where the driver has SER), auto (on lavapipe, "
                  "as ser-suite's default), on (native SER hidden)")
