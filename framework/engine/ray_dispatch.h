@@ -121,7 +121,8 @@ BuiltProgram buildProgram(Device& device, const RayDispatch& d);
 // The shape of a dispatch's bindings (what its descriptor layout depends on): "a0 b1 b2".
 std::string bindingShape(const RayDispatch& d);
 
-// Runs `d` on the session's device (once per equal description and device) and returns its outputs.
-const DispatchOutputs& dispatch(Session& session, const RayDispatch& d);
+// Runs `d` on the session's device (once per equal description and device) and returns its outputs, which
+// the session's cache owns: the reference outlives `d` (a temporary description is fine: gnu::no_dangling).
+[[gnu::no_dangling]] const DispatchOutputs& dispatch(Session& session, const RayDispatch& d);
 
 }  // namespace ser

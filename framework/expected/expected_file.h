@@ -69,7 +69,8 @@ struct ExpectedLookup {
   const ExpectedScene* expected = nullptr;
   std::string error;  // set when expected is null
 };
-const ExpectedLookup& lookupExpected(const Scene& scene);
+// Cached per scene name for the program's life: the reference outlives `scene` (gnu::no_dangling).
+[[gnu::no_dangling]] const ExpectedLookup& lookupExpected(const Scene& scene);
 
 // lookupExpected(scene).expected; throws InputError with its error when there is none.
 const ExpectedScene& expectedFor(const Scene& scene);

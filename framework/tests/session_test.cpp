@@ -38,7 +38,9 @@ TEST_F(SessionTest, PrimitiveCullingEnabledWithRayTracing) {
   const bool has = session().info().supported.has(Feature::PrimitiveCulling);
   Device* plain = &session().device({Feature::RayTracingPipeline});
   EXPECT_EQ(plain->features().has(Feature::PrimitiveCulling), has);
-  if (has) EXPECT_EQ(&session().device({Feature::RayTracingPipeline, Feature::PrimitiveCulling}), plain);
+  if (has) {
+    EXPECT_EQ(&session().device({Feature::RayTracingPipeline, Feature::PrimitiveCulling}), plain);
+  }
 }
 
 TEST_F(SessionTest, UnsupportedFeatureIsNotSupportedWithoutRunning) {

@@ -115,7 +115,6 @@ struct Prologue {
   // Closest-hit, mode CAPTURE: the hit into the slot's object (SPV_KHR_ray_tracing built-ins of the hit).
   void capture(FunctionBuilder& f) {
     Emitter& e = f.e();
-    const uint32_t u = c.u32();
     const uint32_t hk = real(e, BuiltIn::HitKindKHR, kMHitKind);
     const uint32_t attrs = f.localVar(c.attrArray());
     const uint32_t positions = f.localVar(c.memberType(kMPositions));
