@@ -30,5 +30,5 @@ void probe(uint i, vec3 origin) {
   executePayload = 0u;
   hoExecute(h, 2);
   words[o + 14u] = executePayload;
-  incomingPayload = 0x5157u;
+  incomingPayload = kQueryStageMarker;
 }

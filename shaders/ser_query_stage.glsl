@@ -27,5 +27,5 @@ void probe(uint i, vec3 origin) {
   executePayload = 0u;
   hoExecute(h, 2);
   words[o + 4u] = executePayload;
-  incomingPayload = 0x5157u;
+  incomingPayload = kQueryStageMarker;
 }

@@ -20,6 +20,5 @@ RowPipeline queryThenPipeline(QueryThen t);
 
 // Stage: ClosestHit or Miss.
 RowPipeline queryStagePipeline(Stage stage);
-inline constexpr uint32_t kQueryStageMarker = 0x5157;
 
 }  // namespace ser
