@@ -82,6 +82,9 @@ class Ctx {
   uint32_t loadWord(Emitter& e, uint32_t ptr, uint32_t index, bool isVolatile);
   void storeWord(Emitter& e, uint32_t ptr, uint32_t index, uint32_t value, bool isVolatile);
   uint32_t infoWord(Emitter& e, uint32_t info, uint32_t index) { return loadWord(e, info, cu(index), false); }
+  // The AS entry table (DispatchInfo words 17-18) and word `word` of its entry `entry` (runtime values).
+  uint32_t entryTable(Emitter& e, uint32_t info);
+  uint32_t entryWord(Emitter& e, uint32_t table, uint32_t entry, uint32_t word);
   SlotAccess slot(Emitter& e);
   uint32_t launchIndex(Emitter& e);
   uint32_t builtinVariable(uint32_t builtIn, uint32_t type);  // the module's Input built-in, or a new one

@@ -191,17 +191,16 @@ uint32_t Ctx::fnFindAs() {
     FunctionBuilder f(b, u, {uvec2()}, "ser_find_as");
     Emitter& e = f.e();
     const uint32_t result = f.localVar(u), i = f.localVar(u);
-    const uint32_t info = dispatchInfo(e);
+    const uint32_t info = dispatchInfo(e), table = entryTable(e, info);
     const uint32_t first = cu(plan.entries()), end = e.iadd(first, infoWord(e, info, 16));
     const uint32_t lo = e.extract(u, f.param(0), {0}), hi = e.extract(u, f.param(0), {1});
     e.store(result, cu(0xFFFFFFFFu));  // not found: ser_instance_valid rejects it, so nothing reads the entry
     e.store(i, first);
     f.loop([&] { return e.ult(e.load(u, i), end); },
            [&] {
-             const uint32_t at = e.iadd(cu(kDispatchInfoEntryWord), e.imul(e.load(u, i), cu(kDispatchInfoEntryWords)));
+             const uint32_t entry = e.load(u, i);
              const uint32_t match = e.op(uint32_t(Op::OpLogicalAnd), b.tBool(),
-                                         {e.ieq(loadWord(e, info, at, false), lo),
-                                          e.ieq(loadWord(e, info, e.iadd(at, cu(1)), false), hi)});
+                                         {e.ieq(entryWord(e, table, entry, 0), lo), e.ieq(entryWord(e, table, entry, 1), hi)});
              f.ifThen(match, [&] { e.store(result, e.load(u, i)); });
              e.store(i, e.iadd(e.load(u, i), cu(1)));
            });
@@ -224,10 +223,9 @@ uint32_t Ctx::fnInstanceValid() {
     // 0xFFFFFFFF for an address no TLAS matched.
     const uint32_t limit = plan.needsList ? e.iadd(cu(plan.entries()), infoWord(e, info, 16)) : cu(plan.entries());
     f.ifThen(e.ult(entry, limit), [&] {
-      const uint32_t at = e.iadd(cu(kDispatchInfoEntryWord), e.imul(entry, cu(kDispatchInfoEntryWords)));
-      const uint32_t count = loadWord(e, info, e.iadd(at, cu(4)), false);
-      const uint32_t lo = loadWord(e, info, e.iadd(at, cu(2)), false);
-      const uint32_t hi = loadWord(e, info, e.iadd(at, cu(3)), false);
+      const uint32_t table = entryTable(e, info);
+      const uint32_t count = entryWord(e, table, entry, 4);
+      const uint32_t lo = entryWord(e, table, entry, 2), hi = entryWord(e, table, entry, 3);
       const uint32_t hasCopy =
           e.op(uint32_t(Op::OpINotEqual), bl, {e.op(uint32_t(Op::OpBitwiseOr), u, {lo, hi}), cu(0)});
       e.store(result, e.op(uint32_t(Op::OpLogicalAnd), bl, {e.ult(instance, count), hasCopy}));

@@ -45,6 +45,7 @@ std::vector<uint32_t> captureClosestHit(const LoweringOptions& options);
 inline constexpr uint32_t kObjectWords = 68, kSlotWords = 76, kIsectWord = 68;
 inline constexpr uint32_t kModeNone = 0, kModeCapture = 1, kModeExecute = 2;
 inline constexpr uint32_t kKindEmpty = 0, kKindHit = 1, kKindMiss = 2;
-inline constexpr uint32_t kDispatchInfoEntryWord = 24, kDispatchInfoEntryWords = 8;
+// DispatchInfo words 17-18: the address of the AS entry table; an entry is kDispatchInfoEntryWords words.
+inline constexpr uint32_t kDispatchInfoEntryTableWord = 17, kDispatchInfoEntryWords = 8;
 
 }  // namespace serlayer

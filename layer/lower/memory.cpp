@@ -194,10 +194,17 @@ SlotAccess Ctx::slot(Emitter& e) {
   return s;
 }
 
+uint32_t Ctx::entryTable(Emitter& e, uint32_t info) {
+  return pointerAt(e, infoWord(e, info, kDispatchInfoEntryTableWord), infoWord(e, info, kDispatchInfoEntryTableWord + 1));
+}
+
+uint32_t Ctx::entryWord(Emitter& e, uint32_t table, uint32_t entry, uint32_t word) {
+  return loadWord(e, table, e.iadd(e.imul(entry, cu(kDispatchInfoEntryWords)), cu(word)), false);
+}
+
 uint32_t Ctx::instanceWord(Emitter& e, uint32_t info, uint32_t entry, uint32_t instance, uint32_t word) {
-  const uint32_t at = e.iadd(cu(kDispatchInfoEntryWord), e.imul(entry, cu(kDispatchInfoEntryWords)));
-  const uint32_t copy = pointerAt(e, loadWord(e, info, e.iadd(at, cu(2)), false),
-                                  loadWord(e, info, e.iadd(at, cu(3)), false));
+  const uint32_t table = entryTable(e, info);
+  const uint32_t copy = pointerAt(e, entryWord(e, table, entry, 2), entryWord(e, table, entry, 3));
   // VkAccelerationStructureInstanceKHR: 16 words.
   return loadWord(e, copy, e.iadd(e.imul(instance, cu(16)), cu(word)), false);
 }

@@ -11,7 +11,7 @@
 #include "runtime/state.h"
 
 static_assert(serlayer::kSlotWords == serlayer::rt::kSlotWords);
-static_assert(serlayer::kDispatchInfoEntryWord == serlayer::rt::kDispatchHeaderWords);
+static_assert(serlayer::kDispatchInfoEntryTableWord == serlayer::rt::kEntryTableWord);
 static_assert(serlayer::kDispatchInfoEntryWords == serlayer::rt::kAsEntryWords);
 
 namespace serlayer::rt {

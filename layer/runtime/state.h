@@ -30,6 +30,7 @@ inline constexpr uint32_t kSlotWords = 76;       // DESIGN.md, side buffer slot
 inline constexpr uint32_t kSlotBytes = 4 * (kSlotWords + 1);
 inline constexpr uint32_t kMaxSlots = UINT32_MAX / kSlotBytes;
 inline constexpr uint32_t kDispatchHeaderWords = 24;
+inline constexpr uint32_t kEntryTableWord = 17;  // words 17-18: the AS entry table's address
 inline constexpr uint32_t kAsEntryWords = 8;
 inline constexpr uint32_t kInstanceBytes = 64;   // sizeof(VkAccelerationStructureInstanceKHR)
 inline constexpr uint32_t kMinSelectorRecords = 64;
@@ -110,7 +111,8 @@ struct TemplateInfo {
 
 // One vkCmdTraceRaysKHR of a lowered pipeline, completed at submit.
 struct DispatchRecord {
-  uint32_t* info = nullptr;  // mapped DispatchInfo words
+  uint32_t* info = nullptr;     // mapped DispatchInfo words
+  uint32_t* entries = nullptr;  // mapped AS entry table; a submit that needs more entries moves it
   uint32_t capacityEntries = 0;
   uint32_t hitRecords = 0;
   bool needsSelector = false;

@@ -8,6 +8,12 @@ namespace serlayer::rt {
 
 VkResult ensureSelector(DeviceData& dev, VkQueue queue);  // selector.cpp
 
+uint32_t liveTlasCount(const DeviceData& dev) {
+  uint32_t n = 0;
+  for (const auto& [h, a] : dev.accels) n += a.type == VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR;
+  return n;
+}
+
 namespace {
 
 void putAddress(uint32_t* w, VkDeviceAddress a) {
@@ -32,27 +38,33 @@ const SetContents* contentsOf(const DeviceData& dev, const DispatchRecord& rec, 
   return s == dev.sets.end() ? nullptr : s->second.get();
 }
 
+// More TLASes live now than the table recorded for: a larger table from the command buffer's memory (the old
+// one stays allocated until the command buffer is reset, like everything a pending submission may read).
+bool growEntryTable(DeviceData& dev, CmdState& cmd, DispatchRecord& rec) {
+  const uint32_t needed = rec.descriptorEntries + liveTlasCount(dev);
+  if (needed <= rec.capacityEntries) return true;
+  const uint32_t capacity = rec.descriptorEntries + 2 * (needed - rec.descriptorEntries);
+  Slice table;
+  if (!cmd.hostArena.alloc(dev, VkDeviceSize(kAsEntryWords) * 4 * capacity, 16, table)) return false;
+  rec.entries = static_cast<uint32_t*>(table.mapped);
+  rec.capacityEntries = capacity;
+  putAddress(rec.info + kEntryTableWord, table.address);
+  return true;
+}
+
 void completeDispatch(const DeviceData& dev, const DispatchRecord& rec) {
   uint32_t* w = rec.info;
+  auto entry = [&](uint32_t e) { return rec.entries + kAsEntryWords * e; };
   for (const PipelineInfo::AsBinding& b : rec.asBindings) {
     const SetContents* set = contentsOf(dev, rec, b.set);
     for (uint32_t k = 0; k < b.count && b.firstEntry + k < rec.capacityEntries; ++k)
-      fillEntry(dev, w + kDispatchHeaderWords + kAsEntryWords * (b.firstEntry + k),
-                set ? set->get(b.binding, k) : VK_NULL_HANDLE);
+      fillEntry(dev, entry(b.firstEntry + k), set ? set->get(b.binding, k) : VK_NULL_HANDLE);
   }
-  if (rec.needsTlasList) {
-    uint32_t e = rec.descriptorEntries, listed = 0, live = 0;
-    for (const auto& [h, a] : dev.accels) {
-      if (a.type != VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR) continue;
-      ++live;
-      if (e >= rec.capacityEntries) continue;
-      fillEntry(dev, w + kDispatchHeaderWords + kAsEntryWords * e++, h);
-      ++listed;
-    }
-    if (listed < live)
-      layerMessage("the TLAS list of a dispatch holds " + std::to_string(listed) + " of " + std::to_string(live) +
-                   " live TLASes (more were created after it was recorded); address lookups may miss");
-    w[16] = listed;
+  if (rec.needsTlasList) {  // growEntryTable made room for every live TLAS
+    uint32_t e = rec.descriptorEntries;
+    for (const auto& [h, a] : dev.accels)
+      if (a.type == VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR && e < rec.capacityEntries) fillEntry(dev, entry(e++), h);
+    w[16] = e - rec.descriptorEntries;
   }
   if (rec.needsSelector && !dev.selector.built.empty()) {
     putAddress(w + 4, dev.selector.built.back().address);
@@ -81,7 +93,14 @@ VkResult prepareSubmit(DeviceData& dev, VkQueue queue, const std::vector<VkComma
   if (selector)
     if (VkResult r = ensureSelector(dev, queue); r != VK_SUCCESS) return r;
   for (CmdState* c : states)
-    for (const DispatchRecord& d : c->dispatches) completeDispatch(dev, d);
+    for (DispatchRecord& d : c->dispatches) {
+      if (d.needsTlasList && !growEntryTable(dev, *c, d)) {
+        layerMessage("vkQueueSubmit: allocating a dispatch's TLAS list (" + std::to_string(liveTlasCount(dev)) +
+                     " live TLASes) failed");
+        return VK_ERROR_OUT_OF_DEVICE_MEMORY;
+      }
+      completeDispatch(dev, d);
+    }
   return VK_SUCCESS;
 }
 

@@ -1,6 +1,6 @@
-// vkCmdTraceRaysKHR of a lowered pipeline: a DispatchInfo block and a side buffer for this dispatch, the
-// mode array zeroed, the DispatchInfo address pushed at pushOffset; the rest of the DispatchInfo (AS
-// entries, selector, TLAS list) is written at submit (submit.cpp).
+// vkCmdTraceRaysKHR of a lowered pipeline: a DispatchInfo block, its AS entry table and a side buffer for
+// this dispatch, the mode array zeroed, the DispatchInfo address pushed at pushOffset; the AS entries, the
+// selector and the TLAS list are written at submit (submit.cpp).
 #include <cstring>
 
 #include "runtime/intercepts.h"
@@ -10,14 +10,9 @@
 namespace serlayer::rt {
 
 uint32_t selectorRecordsFor(uint32_t hitRecords);  // selector.cpp
+uint32_t liveTlasCount(const DeviceData& dev);     // submit.cpp
 
 namespace {
-
-uint32_t liveTlasCount(const DeviceData& dev) {
-  uint32_t n = 0;
-  for (const auto& [h, a] : dev.accels) n += a.type == VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR;
-  return n;
-}
 
 void putAddress(uint32_t* w, VkDeviceAddress a) {
   w[0] = static_cast<uint32_t>(a);
@@ -48,22 +43,26 @@ bool prepareDispatch(DeviceData& dev, VkCommandBuffer cb, CmdState& cmd, const P
   rec.asBindings = pi.asBindings;
   rec.needsTlasList = pi.needsTlasList;
   rec.needsSelector = pi.needsSelector;
-  // TLASes created between this recording and the submit still fit, up to the headroom.
-  rec.capacityEntries = pi.descriptorEntries + (pi.needsTlasList ? liveTlasCount(dev) + 256 : 0);
+  // Room for a few TLASes created between this recording and the submit; the submit moves the table when
+  // more were (submit.cpp).
+  rec.capacityEntries = pi.descriptorEntries + (pi.needsTlasList ? liveTlasCount(dev) + 16 : 0);
   rec.hitRecords = hit.stride ? static_cast<uint32_t>(hit.size / hit.stride) : (hit.size ? 1 : 0);
   rec.sets = cmd.rtSets;
   rec.pushed = cmd.rtPushed;
 
-  Slice info, side;
-  const VkDeviceSize infoBytes = (kDispatchHeaderWords + kAsEntryWords * VkDeviceSize(rec.capacityEntries)) * 4;
+  Slice info, entries, side;
+  const VkDeviceSize infoBytes = kDispatchHeaderWords * 4;
+  const VkDeviceSize entryBytes = std::max<VkDeviceSize>(kAsEntryWords * 4 * VkDeviceSize(rec.capacityEntries), 16);
   const VkDeviceSize modeBytes = (VkDeviceSize(slots) * 4 + 15) / 16 * 16;
   const VkDeviceSize sideBytes = modeBytes + VkDeviceSize(slots) * kSlotWords * 4;
-  if (!cmd.hostArena.alloc(dev, infoBytes, 16, info) || !cmd.deviceArena.alloc(dev, std::max<VkDeviceSize>(sideBytes, 16), 256, side)) {
+  if (!cmd.hostArena.alloc(dev, infoBytes, 16, info) || !cmd.hostArena.alloc(dev, entryBytes, 16, entries) ||
+      !cmd.deviceArena.alloc(dev, std::max<VkDeviceSize>(sideBytes, 16), 256, side)) {
     cmd.fail("allocating the dispatch's emulation memory failed");
     return false;
   }
   auto* words = static_cast<uint32_t*>(info.mapped);
   std::memset(words, 0, infoBytes);
+  std::memset(entries.mapped, 0, entryBytes);
   putAddress(words + 0, side.address);
   words[2] = slots;
   words[3] = kSlotWords;
@@ -72,7 +71,9 @@ bool prepareDispatch(DeviceData& dev, VkCommandBuffer cb, CmdState& cmd, const P
   words[10] = static_cast<uint32_t>(hit.stride);
   putAddress(words + 12, miss.deviceAddress);
   words[14] = static_cast<uint32_t>(miss.stride);
+  putAddress(words + kEntryTableWord, entries.address);
   rec.info = words;
+  rec.entries = static_cast<uint32_t*>(entries.mapped);
 
   if (slots) {
     fillBarriers(dev, cb, true);

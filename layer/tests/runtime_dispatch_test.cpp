@@ -3,6 +3,9 @@
 // The pipeline is an ordinary one registered as lowered through a test hook, so this runs without the
 // lowering; its raygen reads what a lowered shader would read and writes it out.
 #include <cstring>
+#include <set>
+#include <string>
+#include <vector>
 
 #include "runtime_fixture.h"
 
@@ -15,8 +18,10 @@ using GetSelector = VkResult(VKAPI_PTR*)(VkDevice, VkAccelerationStructureKHR*, 
 
 constexpr uint32_t kRays = 16;
 
-// Words 0..39 of the DispatchInfo, then instance 1's custom index read through entry 0's instance copy;
-// per ray its mode word, which it then dirties so that the next dispatch's fill must clear it.
+// The DispatchInfo header (words 0..23) to o[0..23]; AS entry e of its table (the descriptor entry, then
+// the TLAS list) to o[24 + 8 e], for the first 64; instance 1's custom index, read through entry 0's
+// instance copy, to o[600]; per ray its mode word to o[640 + ray], which it then dirties so that the next
+// dispatch's fill must clear it.
 const char* kReadDispatchInfo = R"(#version 460
 #extension GL_EXT_ray_tracing : require
 #extension GL_EXT_buffer_reference : require
@@ -29,12 +34,14 @@ void main() {
   uint id = gl_LaunchIDEXT.x;
   Words d = Words(info);
   if (id == 0) {
-    for (uint i = 0; i < 40; ++i) o[i] = d.w[i];
-    Words copy = Words(uvec2(d.w[26], d.w[27]));
-    o[40] = copy.w[16 + 12] & 0xFFFFFFu;
+    for (uint i = 0; i < 24; ++i) o[i] = d.w[i];
+    Words table = Words(uvec2(d.w[17], d.w[18]));
+    for (uint i = 0; i < 8 * min(1 + d.w[16], 64); ++i) o[24 + i] = table.w[i];
+    Words copy = Words(uvec2(table.w[2], table.w[3]));
+    o[600] = copy.w[16 + 12] & 0xFFFFFFu;
   }
   Words side = Words(uvec2(d.w[0], d.w[1]));
-  o[64 + id] = side.w[id];
+  o[640 + id] = side.w[id];
   side.w[id] = 0xDEADu;
 })";
 
@@ -87,7 +94,7 @@ TEST_F(RuntimeDispatch, DispatchInfoSideBufferAndSelector) {
   const uint32_t asBinding[4] = {0, 1, 1, 0};
   ASSERT_EQ(markLowered(device, pipeline, layout, 1, asBinding, 1, VK_TRUE), VK_SUCCESS);
 
-  HostBuffer out = createBuffer(1024, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+  HostBuffer out = createBuffer(4096, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
   VkDescriptorPool dpool;
   VkDescriptorSet set;
   ASSERT_EQ(allocateOutSet(dsl, out, &tlas.as, &dpool, &set), VK_SUCCESS);
@@ -105,10 +112,16 @@ TEST_F(RuntimeDispatch, DispatchInfoSideBufferAndSelector) {
   VkCommandBuffer cb;
   ASSERT_EQ(allocateCommandBuffer(&cb), VK_SUCCESS);
   // Twice through one command buffer: the second recording reuses the first one's side buffer (the reset
-  // rewinds the layer's memory), so a zero mode array proves the layer's fill.
+  // rewinds the layer's memory), so a zero mode array proves the layer's fill. Between the second recording
+  // and its submit, 40 more TLASes are created: more than the entry table had room for, so the submit must
+  // move the table to list them all.
+  constexpr uint32_t kLate = 40;
+  HostBuffer lateStorage = createBuffer(kLate * 4096, VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_STORAGE_BIT_KHR);
+  std::vector<VkAccelerationStructureKHR> late(kLate);
+  std::set<VkDeviceAddress> lateAddresses;
   for (int round = 0; round < 2; ++round) {
     SCOPED_TRACE(round);
-    std::memset(out.mapped, 0xFF, 1024);
+    std::memset(out.mapped, 0xFF, 4096);
     ASSERT_EQ(vkResetCommandBuffer(cb, 0), VK_SUCCESS);
     VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     vkBeginCommandBuffer(cb, &bi);
@@ -117,6 +130,18 @@ TEST_F(RuntimeDispatch, DispatchInfoSideBufferAndSelector) {
     vkCmdTraceRaysKHR(cb, &rgen, &miss, &hit, &none, kRays, 1, 1);
     hostReadBarrier(cb);
     ASSERT_EQ(vkEndCommandBuffer(cb), VK_SUCCESS);
+    if (round == 1)
+      for (uint32_t i = 0; i < kLate; ++i) {
+        VkAccelerationStructureCreateInfoKHR ci{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_CREATE_INFO_KHR};
+        ci.buffer = lateStorage.buffer;
+        ci.offset = i * 4096;  // VUID-VkAccelerationStructureCreateInfoKHR-offset-03734: a multiple of 256
+        ci.size = 4096;
+        ci.type = VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR;
+        ASSERT_EQ(vkCreateAccelerationStructureKHR(device, &ci, nullptr, &late[i]), VK_SUCCESS);
+        VkAccelerationStructureDeviceAddressInfoKHR ai{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_DEVICE_ADDRESS_INFO_KHR};
+        ai.accelerationStructure = late[i];
+        lateAddresses.insert(vkGetAccelerationStructureDeviceAddressKHR(device, &ai));
+      }
     ASSERT_EQ(submitRecorded(cb), VK_SUCCESS);
 
     const auto* o = static_cast<const uint32_t*>(out.mapped);
@@ -138,17 +163,31 @@ TEST_F(RuntimeDispatch, DispatchInfoSideBufferAndSelector) {
     EXPECT_EQ(o[10], hit.stride);
     EXPECT_EQ(addr(12), miss.deviceAddress);
     EXPECT_EQ(o[14], miss.stride);
-    EXPECT_EQ(o[16], 1u) << "TLAS list: the one live TLAS";
-    for (uint32_t e = 0; e < 2; ++e) {
-      SCOPED_TRACE(e == 0 ? "descriptor entry" : "TLAS list entry");
+    EXPECT_NE(addr(17), 0u) << "AS entry table address";
+    const uint32_t listed = round == 0 ? 1 : 1 + kLate;
+    ASSERT_EQ(o[16], listed) << "TLAS list: every live TLAS";
+    bool tlasListed = false;
+    std::set<VkDeviceAddress> lateListed;
+    for (uint32_t e = 0; e < 1 + listed; ++e) {
+      SCOPED_TRACE(e == 0 ? "descriptor entry" : "TLAS list entry " + std::to_string(e - 1));
       const uint32_t at = 24 + 8 * e;
+      if (e > 0 && addr(at) != tlas.address) {
+        lateListed.insert(addr(at));
+        EXPECT_EQ(o[at + 4], 0u) << "an unbuilt TLAS has no instances";
+        continue;
+      }
       EXPECT_EQ(addr(at), tlas.address);
       EXPECT_NE(addr(at + 2), 0u) << "instance copy address";
       EXPECT_EQ(o[at + 4], 3u) << "instance count";
+      tlasListed |= e > 0;
     }
-    EXPECT_EQ(o[40], 101u) << "instance 1's custom index, read through the copy";
-    for (uint32_t i = 0; i < kRays; ++i) EXPECT_EQ(o[64 + i], 0u) << "mode of ray " << i;
+    EXPECT_TRUE(tlasListed) << "the scene's TLAS is in the list";
+    EXPECT_EQ(lateListed, round == 0 ? std::set<VkDeviceAddress>{} : lateAddresses) << "the TLASes created after the recording";
+    EXPECT_EQ(o[600], 101u) << "instance 1's custom index, read through the copy";
+    for (uint32_t i = 0; i < kRays; ++i) EXPECT_EQ(o[640 + i], 0u) << "mode of ray " << i;
   }
+  for (VkAccelerationStructureKHR a : late) vkDestroyAccelerationStructureKHR(device, a, nullptr);
+  destroy(lateStorage);
   vkFreeCommandBuffers(device, pool, 1, &cb);
   destroyRaygen(sbt, out, dpool, pipeline, layout, dsl);
 }
