@@ -16,15 +16,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 export SER_GPU_TIMEOUT_MS="${SER_GPU_TIMEOUT_MS:-10000}"
 out=${1:?usage: all OUTDIR}
 mkdir -p "$out"
-step() {  # step NAME CAP COMMAND...
-  name=$1 cap=$2; shift 2
-  [ "$cap" = 0 ] && return
-  start=$(date +%s)
-  timeout -k 30 "$cap" "$@" > "$out/$name.log" 2>&1
-  echo "== $name: exit $?, $(( $(date +%s) - start )) s (cap $cap s)"
-  grep -E "^(Fail|Crash|Timeout) +[a-z]" "$out/$name.log" | head -40
-  tail -n "${ALL_TAIL:-15}" "$out/$name.log"
-}
+tail_lines=${ALL_TAIL:-15}
+. "$here/step.sh"
 step startup "${ALL_STARTUP:-15}" "$here/run" --filter 'core.smoke.*' --validation=on
 step suite "${ALL_SUITE:-120}" "$here/run" --tier "${ALL_TIER:-full}" --filter "${ALL_FILTER:-*}" --validation=on \
   --measure --json "$out/suite.json"

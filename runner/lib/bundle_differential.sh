@@ -3,22 +3,16 @@
 # README, "Drivers the suite has run on"). The full tier natively (--ser-emulation=off) and through
 # VK_LAYER_SER_emulation with the native SER hidden (--ser-emulation=on), both with validation on, then the
 # benchmark both ways; `runner/compare-runs native.json emulated.json` (on any machine) lists every case whose
-# status differs. Caps: DIFF_SUITE (150 s each run), DIFF_BENCH (45 s each); 0 skips a step.
+# status differs. Caps: DIFF_SUITE (150 s each run), DIFF_BENCH (45 s each); 0 skips a step. DIFF_TIER (full)
+# and DIFF_FILTER (*) select the cases, DIFF_BENCH_ARGS adds options to both benchmark runs.
 here=$(cd "$(dirname "$0")" && pwd)
 export SER_GPU_TIMEOUT_MS="${SER_GPU_TIMEOUT_MS:-10000}"
 out=${1:?usage: differential OUTDIR}
 mkdir -p "$out"
-step() {  # step NAME CAP COMMAND...
-  name=$1 cap=$2; shift 2
-  [ "$cap" = 0 ] && return
-  start=$(date +%s)
-  timeout -k 20 "$cap" "$@" > "$out/$name.log" 2>&1
-  echo "== $name: exit $?, $(( $(date +%s) - start )) s (cap $cap s)"
-  grep -E "^(Fail|Crash|Timeout) +[a-z]" "$out/$name.log" | head -30
-  tail -n "${DIFF_TAIL:-12}" "$out/$name.log"
-}
+tail_lines=${DIFF_TAIL:-12}
+. "$here/step.sh"
 suite=${DIFF_SUITE:-150} bench=${DIFF_BENCH:-45}
-step native "$suite" "$here/run" --tier "${DIFF_TIER:-full}" --validation=on --ser-emulation=off --json "$out/native.json"
-step emulated "$suite" "$here/run" --tier "${DIFF_TIER:-full}" --validation=on --ser-emulation=on --json "$out/emulated.json"
-step bench_native "$bench" "$here/bench" --ser-emulation=off --dialect nv --json "$out/bench_native.json"
-step bench_emulated "$bench" "$here/bench" --ser-emulation=on --dialect nv --json "$out/bench_emulated.json"
+step native "$suite" "$here/run" --tier "${DIFF_TIER:-full}" --filter "${DIFF_FILTER:-*}" --validation=on --ser-emulation=off --json "$out/native.json"
+step emulated "$suite" "$here/run" --tier "${DIFF_TIER:-full}" --filter "${DIFF_FILTER:-*}" --validation=on --ser-emulation=on --json "$out/emulated.json"
+step bench_native "$bench" "$here/bench" --ser-emulation=off --dialect nv ${DIFF_BENCH_ARGS:-} --json "$out/bench_native.json"
+step bench_emulated "$bench" "$here/bench" --ser-emulation=on --dialect nv ${DIFF_BENCH_ARGS:-} --json "$out/bench_emulated.json"
