@@ -17,6 +17,7 @@
 #include "framework/ser/query_pipelines.h"
 
 #include <bit>
+#include <string>
 
 namespace ser {
 namespace {
@@ -25,6 +26,19 @@ uint32_t originX(uint32_t ray) { return std::bit_cast<uint32_t>(rowRayHits(ray) 
 constexpr uint32_t kTwo = 0x40000000u, kHundred = 0x42C80000u;  // the row's hit t (2.0) and the rays' t-max (100)
 
 const FeatureSet kFeatures{Feature::RayTracingPipeline, Feature::SerExt, Feature::RayQuery};
+
+// Row ray i's words after a hit (what: which hit): state, primitive, SBT record index, t-max 2.0, world ray
+// origin x of the row ray that hit primitive k, instance 0, and the payload the executed closest-hit marked.
+void expectHit(Expectations& e, uint32_t i, const uint32_t* r, const std::string& what, uint32_t k, uint32_t sbt,
+               uint32_t marker) {
+  e.equal(i, "state after " + what, kStateHit, r[1]);
+  e.equal(i, "primitive index of " + what, k, r[2]);
+  e.equal(i, "SBT record index of " + what, sbt, r[4]);
+  e.equalHex(i, "t-max of " + what + " (2.0)", kTwo, r[5]);
+  e.equalHex(i, "world ray origin x of " + what, originX(k), r[6]);
+  e.equal(i, "instance id of " + what, 0, r[7]);
+  e.equalHex(i, "execute payload (the closest-hit of " + what + "'s record)", marker, r[3]);
+}
 
 Result checkThen(Session& s, QueryThen t) {
   const std::vector<uint32_t> w = runRow(s, kFeatures, queryThenPipeline(t), RowGeometry::OpaqueTriangles, {});
@@ -37,13 +51,7 @@ Result checkThen(Session& s, QueryThen t) {
     if (trace) {
       if (i % 2 == 0) {  // traced into row ray (i + 5) % 16: a hit
         const uint32_t k = (i + 5) % kRowPrimitives;
-        e.equal(i, "state after the trace", kStateHit, r[1]);
-        e.equal(i, "primitive index of the traced hit", k, r[2]);
-        e.equal(i, "SBT record index of the traced hit", 0, r[4]);
-        e.equalHex(i, "t-max of the traced hit (2.0)", kTwo, r[5]);
-        e.equalHex(i, "world ray origin x of the traced ray", originX(k), r[6]);
-        e.equal(i, "instance id", 0, r[7]);
-        e.equalHex(i, "execute payload (the traced hit's closest-hit)", kRowHitMarker | k, r[3]);
+        expectHit(e, i, r, "the traced hit", k, 0, kRowHitMarker | k);
       } else {  // traced past the row with miss index 1
         e.equal(i, "state after the trace", kStateMiss, r[1]);
         e.equal(i, "SBT record index of the miss (the trace's miss index)", 1, r[4]);
@@ -58,13 +66,7 @@ Result checkThen(Session& s, QueryThen t) {
       e.equalHex(i, "execute payload (an empty object runs nothing)", 0, r[3]);
       continue;
     }
-    e.equal(i, "state", kStateHit, r[1]);
-    e.equal(i, "primitive index", i, r[2]);
-    e.equal(i, "SBT record index", 1, r[4]);
-    e.equalHex(i, "t-max (the committed t, 2.0)", kTwo, r[5]);
-    e.equalHex(i, "world ray origin x", originX(i), r[6]);
-    e.equal(i, "instance id", 0, r[7]);
-    e.equalHex(i, "execute payload (hit record 1's closest-hit)", kRowHit2Marker | i, r[3]);
+    expectHit(e, i, r, "the committed hit", i, 1, kRowHit2Marker | i);
   }
   return e.result();
 }
