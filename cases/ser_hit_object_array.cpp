@@ -33,10 +33,16 @@ Expected expectedObject(uint32_t j, uint32_t i) {
   }
 }
 
+// The output starts as this byte everywhere: a word the shader must not write (a getter the object's kind does
+// not define) must still hold it.
+constexpr uint8_t kUnwrittenByte = 0xA5;
+constexpr uint32_t kUnwritten = 0xA5A5A5A5u;
+
 Result checkArray(Session& s, Dialect d, ArrayIndexing x) {
   const FeatureSet f{Feature::RayTracingPipeline, dialectFeature(d)};
   const std::vector<uint32_t> control(std::begin(kArrayPermutation), std::end(kArrayPermutation));
-  const std::vector<uint32_t> w = runRow(s, f, hitObjectArrayPipeline(d, x), RowGeometry::OpaqueTriangles, control);
+  const std::vector<uint32_t> w =
+      runRow(s, f, hitObjectArrayPipeline(d, x), RowGeometry::OpaqueTriangles, control, kUnwrittenByte);
   Expectations e("ray");
   for (uint32_t i = 0; i < kRowRays; ++i)
     for (uint32_t j = 0; j < kArrayLength; ++j) {
@@ -44,11 +50,12 @@ Result checkArray(Session& s, Dialect d, ArrayIndexing x) {
       const Expected x0 = expectedObject(j, i);
       const std::string where = "object " + std::to_string(j) + " (element " + std::to_string(arrayElement(x, j, i)) + ") ";
       e.equal(i, where + "state (IsHit | IsMiss << 1 | IsEmpty << 2)", x0.state, r[0]);
-      if (x0.state == kStateHit) e.equal(i, where + "primitive index", x0.primitive, r[1]);
-      if (x0.state != kStateEmpty) {
-        e.equal(i, where + "SBT record index", x0.sbt, r[2]);
-        e.equalHex(i, where + "t-max", x0.tMax, r[3]);
-      }
+      const bool hit = x0.state == kStateHit, empty = x0.state == kStateEmpty;
+      e.equalHex(i, where + (hit ? "primitive index" : "primitive word (not written: not a hit)"),
+                 hit ? x0.primitive : kUnwritten, r[1]);
+      e.equalHex(i, where + (empty ? "SBT record index word (not written: empty)" : "SBT record index"),
+                 empty ? kUnwritten : x0.sbt, r[2]);
+      e.equalHex(i, where + (empty ? "t-max word (not written: empty)" : "t-max"), empty ? kUnwritten : x0.tMax, r[3]);
       e.equalHex(i, where + "execute payload", x0.marker, r[4]);
     }
   return e.result();

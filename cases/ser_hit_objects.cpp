@@ -103,8 +103,9 @@ Result runGetters(Session& session, const ProbeKey& key, const SceneData& d, con
   return beyondFloat(std::move(r), scene.beyondFloat);
 }
 
-// Setting the SBT record index changes only which record the object names: the getters of that record and
-// the execution (the rest is the trace family's).
+// Setting the SBT record index changes only which record the object names: a case for each getter of that
+// record and for the execution, and one (all_getters) that checks every getter at once, since the rest of
+// the object must stay what the trace made it.
 bool setSbtIndexChecks(const Getter& g) {
   const std::string n = g.name;
   return n == "shader_binding_table_record_index" || n == "shader_record_buffer_handle" || n == "execute" ||
@@ -184,6 +185,10 @@ std::vector<Case> hitObjectFamily() {
                                [other, data, applicable](Session& s) { return runGetters(s, other, *data, applicable); }});
             }
           }
+          if (construct == Construct::TraceSetSbtIndex)
+            cases.push_back({params("all_getters"), sceneFeatures(probeFeatures(dialect, construct), key, *d->scene),
+                             nullptr, probeModules(key),
+                             [key, data, applicable](Session& s) { return runGetters(s, key, *data, applicable); }});
         }
       }
     }

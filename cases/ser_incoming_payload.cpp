@@ -5,6 +5,9 @@
 // marker. The probe then adds kIncomingPayloadAdd, and ray generation must see both (the payload it passed is
 // the one the executed shader wrote). The payload operand names a payload variable of the shader, incoming ones
 // included (GLSL_EXT/NV_shader_invocation_reorder, hitObjectExecuteShader*).
+#include <bit>
+#include <string>
+
 #include "framework/compare/expectations.h"
 #include "framework/core/case.h"
 #include "framework/ser/row_pipelines.h"
@@ -29,6 +32,13 @@ Result checkIncoming(Session& s, Dialect d, Stage stage) {
     e.equal(i, "state (IsHit | IsMiss << 1 | IsEmpty << 2)", stage == Stage::ClosestHit ? kStateMiss : kStateHit, r[0]);
     e.equalHex(i, "incoming payload right after the execute", marker, r[1]);
     e.equalHex(i, "payload back in ray generation", marker + kIncomingPayloadAdd, r[3]);
+    // The object's ray: closest-hit, the incoming ray (row ray i); miss, the traced row ray i % 16.
+    const uint32_t k = stage == Stage::ClosestHit ? i : i % kRowPrimitives;
+    const float origin[3] = {kRowShift + float(k) + 0.125f, 0.125f, 0.0f}, direction[3] = {0.0f, 0.0f, 1.0f};
+    for (uint32_t c = 0; c < 3; ++c) {
+      e.equalHex(i, "world ray origin[" + std::to_string(c) + "]", std::bit_cast<uint32_t>(origin[c]), r[4 + c]);
+      e.equalHex(i, "world ray direction[" + std::to_string(c) + "]", std::bit_cast<uint32_t>(direction[c]), r[7 + c]);
+    }
   }
   return e.result();
 }

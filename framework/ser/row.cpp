@@ -51,14 +51,14 @@ RayProgram RowPipeline::program() const {
 std::vector<ShaderModule> RowPipeline::shaders() const { return program().shaders(); }
 
 std::vector<uint32_t> runRow(Session& session, const FeatureSet& features, const RowPipeline& p,
-                             RowGeometry geometry, std::vector<uint32_t> control) {
+                             RowGeometry geometry, std::vector<uint32_t> control, uint8_t fill) {
   return runRowLaunch(session, features, p, geometry, std::move(control), Launch{kRowRays, 1, 1},
-                      size_t(kRowWords) * kRowRays);
+                      size_t(kRowWords) * kRowRays, fill);
 }
 
 std::vector<uint32_t> runRowLaunch(Session& session, const FeatureSet& features, const RowPipeline& p,
                                    RowGeometry geometry, std::vector<uint32_t> control, Launch launch,
-                                   size_t outputWords) {
+                                   size_t outputWords, uint8_t fill) {
   // Bindings: 0 TLAS, 1 the output words, 2 control words.
   const Scene scene = rowScene(geometry);
   RayDispatch d;
@@ -66,7 +66,7 @@ std::vector<uint32_t> runRowLaunch(Session& session, const FeatureSet& features,
   d.program = p.program();
   d.scene = &scene;
   control.resize(kRowControlWords, 0);
-  d.buffers = {BufferSpec::output(1, sizeof(uint32_t) * outputWords), BufferSpec::input(2, control)};
+  d.buffers = {BufferSpec::output(1, sizeof(uint32_t) * outputWords, fill), BufferSpec::input(2, control)};
   d.sbt = SbtDesc{{0, {}}, {}, {}, {}};
   uint32_t group = 1;
   for (size_t m = 0; m < (p.secondMiss ? 2u : 1u); ++m) d.sbt.miss.push_back({group++, {}});

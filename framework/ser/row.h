@@ -51,12 +51,12 @@ struct RowPipeline {
 };
 
 // Runs kRowRays rays through `pipeline` over the row of `geometry`, with `control` in binding 2; returns
-// kRowWords words per ray (the dispatch is cached in the session).
+// kRowWords words per ray (the dispatch is cached in the session). Every byte of the output starts as `fill`.
 std::vector<uint32_t> runRow(Session& session, const FeatureSet& features, const RowPipeline& pipeline,
-                             RowGeometry geometry, std::vector<uint32_t> control);
-// The same with another launch and `outputWords` words in binding 1 (zeroed before the dispatch).
+                             RowGeometry geometry, std::vector<uint32_t> control, uint8_t fill = 0);
+// The same with another launch and `outputWords` words in binding 1.
 std::vector<uint32_t> runRowLaunch(Session& session, const FeatureSet& features, const RowPipeline& pipeline,
                                    RowGeometry geometry, std::vector<uint32_t> control, Launch launch,
-                                   size_t outputWords);
+                                   size_t outputWords, uint8_t fill = 0);
 
 }  // namespace ser

@@ -811,5 +811,27 @@ TEST_F(NvRules, TracedObjectsInTheClosestHitStageCoverOnlyTheMissHalf) {
                   .first.empty());
 }
 
+// EXT set_sbt_record_index (a trace, then the index set on hits): the trace's rules, and the set itself only
+// in the miss stage, where no hit is traced.
+TEST_F(NvRules, SetIndexObjectsFollowTheTracesRules) {
+  const ProbeKey miss{Dialect::Ext, Construct::TraceSetSbtIndex, Stage::Miss};
+  const size_t rmiss = 1, triangleChit = 2;
+  EXPECT_TRUE(split(miss, rmiss, "getter.index:GetInstanceIdEXT->GetPrimitiveIndexEXT").second.empty());
+  EXPECT_EQ(split(miss, rmiss, "getter.hit_miss:IsHitEXT->IsMissEXT").first, (std::set<size_t>{1, 2}));
+  EXPECT_EQ(split(miss, rmiss, "getter.hit_miss:IsMissEXT->IsHitEXT").first, std::set<size_t>{});
+  EXPECT_TRUE(split(miss, rmiss, "drop.set_sbt_index:SetShaderBindingTableRecordIndexEXT").second.empty());
+  EXPECT_TRUE(split(miss, triangleChit, "builtin.index:InstanceId->PrimitiveId").second.empty());
+  // Ray generation and closest-hit probes set the index on hits: dropping it is a fault there.
+  for (Stage stage : {Stage::Raygen, Stage::ClosestHit}) {
+    const ProbeKey key{Dialect::Ext, Construct::TraceSetSbtIndex, stage};
+    const size_t probe = stage == Stage::Raygen ? 0 : triangleChit;
+    EXPECT_TRUE(split(key, probe, "drop.set_sbt_index:SetShaderBindingTableRecordIndexEXT").first.empty()) << stageName(stage);
+    EXPECT_TRUE(split(key, probe, "getter.index:GetInstanceIdEXT->GetPrimitiveIndexEXT").first.empty()) << stageName(stage);
+  }
+  const ProbeKey hit{Dialect::Ext, Construct::TraceSetSbtIndex, Stage::ClosestHit};
+  EXPECT_EQ(split(hit, triangleChit, "getter.hit_miss:IsMissEXT->IsHitEXT").first, std::set<size_t>{1});
+  EXPECT_TRUE(split(hit, rmiss, "builtin.t_range:RayTmin->RayTmax").second.empty());
+}
+
 }  // namespace
 }  // namespace ser::mutation
