@@ -111,7 +111,10 @@ Scene multiInstance() {
   d.mask = 0xFF;
   s.instances = {a, b, c, d};
   s.hitGroups.push_back({});
-  const std::vector<Ray> grid = downGrid(14, -1.0f, 5.0f);
+  std::vector<Ray> grid = downGrid(14, -1.0f, 5.0f);
+  // t-min 0, 0.5 or 1 in turn (every instance lies 3.8 or more below the rays' start): a t-min read wrongly,
+  // or scaled, changes what a hit object and its executed shader report.
+  for (size_t k = 0; k < grid.size(); ++k) grid[k].tMin = 0.5f * float(k % 3);
   for (uint32_t cull : {0xFFu, 0x01u, 0x06u, 0x08u, 0x1FEu}) {
     std::vector<Ray> rays = grid;
     for (Ray& r : rays) r.cullMask = cull;
@@ -247,6 +250,9 @@ Scene mixed() {
     r.origin += glm::vec3(-3.05f, -0.05f, 0);
     s.rays.push_back(r);
   }
+  // t-min 0, 0.5 or 1 in turn (everything lies 3.25 or more below the rays' start): a t-min read wrongly, or
+  // scaled, in a sphere's closest-hit too, changes what is reported.
+  for (size_t k = 0; k < s.rays.size(); ++k) s.rays[k].tMin = 0.5f * float(k % 3);
   return s;
 }
 

@@ -19,6 +19,7 @@
 #include "framework/ser/activity.h"
 #include "framework/ser/probe.h"
 #include "framework/ser/reorder.h"
+#include "framework/ser/row_pipelines.h"
 #include "framework/shader/compiler.h"
 #include "framework/shader/templates.h"
 
@@ -722,7 +723,9 @@ class NvRules : public testing::Test {
  protected:
   // Every mutant of operator `id` in shader `index` of the probe `key`, described as ser-mutate does.
   std::vector<Mutant> mutants(const ProbeKey& key, size_t index, const std::string& id) {
-    const ShaderModule shader = probeShaders(key)[index];
+    return mutants(probeShaders(key)[index], id);
+  }
+  std::vector<Mutant> mutants(const ShaderModule& shader, const std::string& id) {
     const Words spirv = compileGlsl(instantiateFile(shader.file, shader.subs), shader.stage, shader.file);
     ops_.push_back(find(id));
     std::vector<Mutant> out;
@@ -737,8 +740,11 @@ class NvRules : public testing::Test {
   }
   // The sites of `id` the rules cover, and those they do not.
   std::pair<std::set<size_t>, std::set<size_t>> split(const ProbeKey& key, size_t index, const std::string& id) {
+    return split(probeShaders(key)[index], id);
+  }
+  std::pair<std::set<size_t>, std::set<size_t>> split(const ShaderModule& shader, const std::string& id) {
     std::set<size_t> covered, not_covered;
-    for (const Mutant& m : mutants(key, index, id)) (rules_.why(m) ? covered : not_covered).insert(m.site);
+    for (const Mutant& m : mutants(shader, id)) (rules_.why(m) ? covered : not_covered).insert(m.site);
     return {covered, not_covered};
   }
   const Equivalents rules_{SER_NV_EQUIVALENTS};
@@ -808,6 +814,31 @@ TEST_F(NvRules, TracedObjectsInTheClosestHitStageCoverOnlyTheMissHalf) {
   EXPECT_TRUE(split({Dialect::Nv, Construct::Trace, Stage::Miss}, triangleChit, "builtin.index:InstanceId->PrimitiveId")
                   .second.empty());
   EXPECT_TRUE(split({Dialect::Nv, Construct::Trace, Stage::Raygen}, triangleChit, "builtin.index:InstanceId->PrimitiveId")
+                  .first.empty());
+}
+
+// hit_object_array: object 2 is empty and objects 1 and 4 are misses, in every indexing form; what the other
+// objects read, and object 2's state word, stay faults.
+TEST_F(NvRules, HitObjectArrayCoversOnlyReadsOfKindsTheObjectIsNot) {
+  for (ArrayIndexing x : {ArrayIndexing::Constant, ArrayIndexing::Uniform, ArrayIndexing::NonUniform}) {
+    const ShaderModule rgen = hitObjectArrayPipeline(Dialect::Ext, x).raygen;
+    SCOPED_TRACE(arrayIndexingName(x));
+    EXPECT_EQ(split(rgen, "execute.skip:ExecuteShaderEXT").first, std::set<size_t>{2});
+    EXPECT_EQ(split(rgen, "getter.hit_miss:IsHitEXT->IsMissEXT").first, (std::set<size_t>{4, 5}));
+    EXPECT_EQ(split(rgen, "getter.hit_miss:IsMissEXT->IsHitEXT").first, std::set<size_t>{2});
+    EXPECT_EQ(split(rgen, "getter.index:GetPrimitiveIndexEXT->GetInstanceIdEXT").first, (std::set<size_t>{1, 2, 4}));
+    EXPECT_EQ(split(rgen, "getter.t_range:GetRayTMaxEXT->GetRayTMinEXT").first, std::set<size_t>{2});
+    EXPECT_EQ(split(rgen, "float.ulp:4ulp").first, std::set<size_t>{2});
+  }
+}
+
+// Record-from-query runs on triangle scenes only: the sphere closest-hit's capture, and nothing else.
+TEST_F(NvRules, FromQueryCoversOnlyTheSphereClosestHit) {
+  const ProbeKey query{Dialect::Ext, Construct::FromQuery, Stage::Raygen};
+  const size_t sphereChit = 3, triangleChit = 2;
+  EXPECT_TRUE(split(query, sphereChit, "builtin.index:InstanceId->PrimitiveId").second.empty());
+  EXPECT_TRUE(split(query, triangleChit, "builtin.index:InstanceId->PrimitiveId").first.empty());
+  EXPECT_TRUE(split({Dialect::Ext, Construct::Trace, Stage::Raygen}, sphereChit, "builtin.index:InstanceId->PrimitiveId")
                   .first.empty());
 }
 
