@@ -53,3 +53,11 @@ add_test(NAME mutation/h100_sample_rescored
     --equivalent ${CMAKE_CURRENT_SOURCE_DIR}/nv_equivalents.txt)
 set_tests_properties(mutation/h100_sample_rescored PROPERTIES
   PASS_REGULAR_EXPRESSION "638 killed     4 survived   135 equivalent.*overall score 99.4%, 95% interval 98.4% to 99.8%")
+
+# The EXT sample of lavapipe through the emulation layer (baselines/lavapipe-emulated-ext-mutate.json, README
+# "Mutation testing"), rescored the same way.
+add_test(NAME mutation/emulated_ext_sample_rescored
+  COMMAND ser-mutate --rescore ${PROJECT_SOURCE_DIR}/baselines/lavapipe-emulated-ext-mutate.json
+    --equivalent ${CMAKE_CURRENT_SOURCE_DIR}/nv_equivalents.txt)
+set_tests_properties(mutation/emulated_ext_sample_rescored PROPERTIES
+  PASS_REGULAR_EXPRESSION "1715 killed     0 survived   433 equivalent.*overall score 100.0%, 95% interval 99.8% to 100.0%")

@@ -840,6 +840,13 @@ TEST_F(NvRules, FromQueryCoversOnlyTheSphereClosestHit) {
   EXPECT_TRUE(split(query, triangleChit, "builtin.index:InstanceId->PrimitiveId").first.empty());
   EXPECT_TRUE(split({Dialect::Ext, Construct::Trace, Stage::Raygen}, sphereChit, "builtin.index:InstanceId->PrimitiveId")
                   .first.empty());
+  // Its tMax is a hit's t: the 4-ULP change only, and only of GetRayTMax.
+  for (const Mutant& m : mutants(query, 0, "float.ulp:4ulp"))
+    if (m.function == "recordGetters") {
+      EXPECT_EQ(rules_.why(m) != nullptr, m.what == "GetRayTMaxEXT" || m.what.find("Object") != std::string::npos) << m.key();
+    }
+  for (const Mutant& m : mutants(query, 0, "float.ulp:rel1e-3"))
+    if (m.what == "GetRayTMaxEXT") EXPECT_EQ(rules_.why(m), nullptr) << m.key();
 }
 
 // EXT set_sbt_record_index (a trace, then the index set on hits): the trace's rules, and the set itself only
