@@ -846,7 +846,9 @@ TEST_F(NvRules, FromQueryCoversOnlyTheSphereClosestHit) {
       EXPECT_EQ(rules_.why(m) != nullptr, m.what == "GetRayTMaxEXT" || m.what.find("Object") != std::string::npos) << m.key();
     }
   for (const Mutant& m : mutants(query, 0, "float.ulp:rel1e-3"))
-    if (m.what == "GetRayTMaxEXT") EXPECT_EQ(rules_.why(m), nullptr) << m.key();
+    if (m.what == "GetRayTMaxEXT") {
+      EXPECT_EQ(rules_.why(m), nullptr) << m.key();
+    }
 }
 
 // EXT set_sbt_record_index (a trace, then the index set on hits): the trace's rules, and the set itself only
