@@ -33,9 +33,8 @@ Result checkIncoming(Session& s, Dialect d, Stage stage) {
     e.equalHex(i, "incoming payload right after the execute", marker, r[1]);
     e.equalHex(i, "payload back in ray generation", marker + kIncomingPayloadAdd, r[3]);
     // The object's ray: closest-hit, the incoming ray (row ray i); miss, the traced row ray i % 16.
-    const uint32_t k = stage == Stage::ClosestHit ? i : i % kRowPrimitives;
-    const float origin[3] = {kRowShift + float(k) + 0.125f, 0.125f, 0.0f}, direction[3] = {0.0f, 0.0f, 1.0f};
-    for (uint32_t c = 0; c < 3; ++c) {
+    const glm::vec3 origin = rowRayOrigin(stage == Stage::ClosestHit ? i : i % kRowPrimitives), direction{0, 0, 1};
+    for (int c = 0; c < 3; ++c) {
       e.equalHex(i, "world ray origin[" + std::to_string(c) + "]", std::bit_cast<uint32_t>(origin[c]), r[4 + c]);
       e.equalHex(i, "world ray direction[" + std::to_string(c) + "]", std::bit_cast<uint32_t>(direction[c]), r[7 + c]);
     }

@@ -22,7 +22,7 @@
 namespace ser {
 namespace {
 
-uint32_t originX(uint32_t ray) { return std::bit_cast<uint32_t>(rowRayHits(ray) ? kRowShift + ray + 0.125f : -4.0f); }
+uint32_t originX(uint32_t ray) { return std::bit_cast<uint32_t>(rowRayOrigin(ray).x); }
 constexpr uint32_t kTwo = 0x40000000u, kHundred = 0x42C80000u;  // the row's hit t (2.0) and the rays' t-max (100)
 
 const FeatureSet kFeatures{Feature::RayTracingPipeline, Feature::SerExt, Feature::RayQuery};
@@ -90,6 +90,9 @@ Result checkInStage(Session& s, Stage stage) {
     e.equalHex(i, "t-max (the committed t, 2.0)", kTwo, r[6]);
     e.equalHex(i, "execute payload (hit record 1's closest-hit)", kRowHit2Marker | k, r[4]);
     e.equalHex(i, "payload back in ray generation (the probe's marker)", kQueryStageMarker, r[3]);
+    const glm::vec3 origin = rowRayOrigin(k);  // the query's, so the object's world ray origin
+    for (int c = 0; c < 3; ++c)
+      e.equalHex(i, "world ray origin[" + std::to_string(c) + "]", std::bit_cast<uint32_t>(origin[c]), r[7 + c]);
   }
   return e.result();
 }

@@ -2,7 +2,7 @@
 // (framework/ser/row_pipelines.h): the probe proceeds a ray query to the end (closest-hit: the incoming ray;
 // miss: row ray i % 16), records it with SBT record index 1, reads the positions (words 4..12) and executes it:
 // hit record 1 (ser_positions.rchit) reads gl_HitTriangleVertexPositionsEXT (words 16..24). Words: 0 state,
-// 1 primitive, 13 1 (the probe ran), 14 execute marker; the incoming payload gets kQueryStageMarker (word 3 in ray generation).
+// 1 primitive, 13 1 (the probe ran), 14 execute marker, 25..27 world ray origin; the incoming payload gets kQueryStageMarker (word 3 in ray generation).
 #extension GL_EXT_ray_query : require
 #include "ser_dialect.glsl"
 #extension GL_EXT_ray_tracing_position_fetch : require
@@ -25,6 +25,8 @@ void probe(uint i, vec3 origin) {
     hitObjectGetIntersectionTriangleVertexPositionsEXT(h, positions);
     for (uint v = 0u; v < 3u; ++v)
       for (uint c = 0u; c < 3u; ++c) words[o + 4u + 3u * v + c] = floatBitsToUint(positions[v][c]);
+    const vec3 worldOrigin = hoGetWorldRayOrigin(h);
+    for (uint c = 0u; c < 3u; ++c) words[o + 25u + c] = floatBitsToUint(worldOrigin[c]);
   }
   words[o + 13u] = 1u;
   executePayload = 0u;

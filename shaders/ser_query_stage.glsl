@@ -2,7 +2,7 @@
 // ray query to the end (closest-hit: the incoming ray, which commits the triangle it hit; miss: row ray
 // i % 16, which commits triangle i % 16), records it with SBT record index 1 and executes it with a payload of
 // its own: hit record 1's closest-hit must run. Words: 0 state, 1 primitive, 2 SBT record index, 4 execute
-// marker, 5 1 (the probe ran), 6 t-max; the incoming payload gets kQueryStageMarker (word 3 in ray generation).
+// marker, 5 1 (the probe ran), 6 t-max, 7..9 world ray origin; the incoming payload gets kQueryStageMarker (word 3 in ray generation).
 #extension GL_EXT_ray_query : require
 #include "ser_dialect.glsl"
 #include "ser_row.glsl"
@@ -22,6 +22,8 @@ void probe(uint i, vec3 origin) {
     words[o + 1u] = uint(hoGetPrimitiveIndex(h));
     words[o + 2u] = hoGetSbtRecordIndex(h);
     words[o + 6u] = floatBitsToUint(hoGetRayTMax(h));
+    const vec3 worldOrigin = hoGetWorldRayOrigin(h);
+    for (uint c = 0u; c < 3u; ++c) words[o + 7u + c] = floatBitsToUint(worldOrigin[c]);
   }
   words[o + 5u] = 1u;
   executePayload = 0u;

@@ -28,7 +28,7 @@ Scene rowScene(RowGeometry geometry) {
   s.hitGroups.push_back({});
   for (uint32_t i = 0; i < kRowRays; ++i) {
     Ray r;
-    r.origin = {rowRayHits(i) ? kRowShift + i + 0.125f : -4.0f, 0.125f, 0};
+    r.origin = rowRayOrigin(i);
     r.tMax = 100;
     s.rays.push_back(r);
   }

@@ -36,6 +36,8 @@ inline constexpr float kRowMotionShift = 4;     // RowGeometry::MovingTriangles
 enum class RowGeometry { Boxes, OpaqueTriangles, NonOpaqueTriangles, TransformedTriangles, MovingTriangles };
 Scene rowScene(RowGeometry geometry);
 inline bool rowRayHits(uint32_t ray) { return ray < kRowPrimitives; }
+// Where row ray i starts (shaders/ser_row.glsl, rowOrigin): under primitive i, or at x = -4 for the rays that miss.
+inline glm::vec3 rowRayOrigin(uint32_t ray) { return {rowRayHits(ray) ? kRowShift + float(ray) + 0.125f : -4.0f, 0.125f, 0.0f}; }
 
 // One pipeline: raygen, one miss, one hit group of closest-hit plus an optional any-hit or intersection.
 // Groups: raygen 0, the misses, then the hit groups; each group is the record of its index in its region.
