@@ -28,7 +28,7 @@ constexpr uint32_t kTwo = 0x40000000u, kHundred = 0x42C80000u;  // the row's hit
 const FeatureSet kFeatures{Feature::RayTracingPipeline, Feature::SerExt, Feature::RayQuery};
 
 // Row ray i's words after a hit (what: which hit): state, primitive, SBT record index, t-max 2.0, world ray
-// origin x of the row ray that hit primitive k, instance 0, and the payload the executed closest-hit marked.
+// origin x of the row ray that hit primitive k, the row instance, and the payload the executed closest-hit marked.
 void expectHit(Expectations& e, uint32_t i, const uint32_t* r, const std::string& what, uint32_t k, uint32_t sbt,
                uint32_t marker) {
   e.equal(i, "state after " + what, kStateHit, r[1]);
@@ -36,7 +36,7 @@ void expectHit(Expectations& e, uint32_t i, const uint32_t* r, const std::string
   e.equal(i, "SBT record index of " + what, sbt, r[4]);
   e.equalHex(i, "t-max of " + what + " (2.0)", kTwo, r[5]);
   e.equalHex(i, "world ray origin x of " + what, originX(k), r[6]);
-  e.equal(i, "instance id of " + what, 0, r[7]);
+  e.equal(i, "instance id of " + what, kRowInstance, r[7]);
   e.equalHex(i, "execute payload (the closest-hit of " + what + "'s record)", marker, r[3]);
 }
 

@@ -47,7 +47,7 @@ Result checkIndex(Session& s, Dialect d, const IndexValue& v) {
     e.equal(i, "state (IsHit | IsMiss << 1 | IsEmpty << 2)", kStateHit, r[0]);
     indexChecks.equal(i, "SBT record index", first + i * v.step, r[1]);
     e.equal(i, "primitive index", i % kRowPrimitives, r[2]);
-    e.equal(i, "instance id", 0, r[3]);
+    e.equal(i, "instance id", kRowInstance, r[3]);
   }
   const Result hard = e.result();
   const Result soft = index.result();

@@ -1,7 +1,7 @@
 // The row scene's numbers, shared by shaders/ser_row.glsl and framework/ser/row.h (which describes the
-// scene): primitive k covers x in [k, k + 0.5] at z = 2 in object space, the one instance moves it by
-// kRowShift along x, ray k starts under primitive k (rays kRowPrimitives.. miss), and each primitive has
-// words rowWord(k, j) that its shaders report.
+// scene): primitive k covers x in [k, k + 0.5] at z = 2 in object space, the row instance (instance 1:
+// framework/ser/row.h) moves it by kRowShift along x, ray k starts under primitive k (rays kRowPrimitives..
+// miss), and each primitive has words rowWord(k, j) that its shaders report.
 #ifndef SER_ROW_H
 #define SER_ROW_H
 #include "cpp_glsl.h"

@@ -20,11 +20,18 @@ Scene rowScene(RowGeometry geometry) {
     g.shape = t;
   }
   s.blases.push_back(Blas{{g}});
+  // Instance 0 lies far off every row ray, so the row's own instance has index kRowInstance and custom index
+  // kRowCustomIndex: an instance id read as a geometry index or a custom index (all 0 with one instance)
+  // gives another value.
+  Instance decoy;
+  decoy.transform = Transform::translation({-1000, 0, 0});
   Instance in;
   in.transform = Transform::translation({kRowShift, 0, 0});
   in.flags = kInstanceCullDisable;
-  s.instances.push_back(in);
-  if (geometry == RowGeometry::MovingTriangles) s.motionEnd = {Transform::translation({kRowShift + kRowMotionShift, 0, 0})};
+  in.customIndex = kRowCustomIndex;
+  s.instances = {decoy, in};
+  if (geometry == RowGeometry::MovingTriangles)
+    s.motionEnd = {decoy.transform, Transform::translation({kRowShift + kRowMotionShift, 0, 0})};
   s.hitGroups.push_back({});
   for (uint32_t i = 0; i < kRowRays; ++i) {
     Ray r;

@@ -2,10 +2,10 @@
 // library scene does not vary (procedural attribute types, SBT record indices far beyond the table, a trace
 // payload written by any-hit). Everything about it is closed-form, so those families need no expected/ file:
 //   primitive k (k < kRowPrimitives) covers x in [k, k + 0.5], y in [0, 0.5] at z = 2: a box reaching to
-//   z = 2.5, or the triangle (k,0,2) (k+0.5,0,2) (k,0.5,2), in object space; the one instance moves it by
-//   kRowShift along x (so object and world space differ, exactly); ray k starts at (kRowShift + k + 0.125,
-//   0.125, 0) along +z, with tMin 0 and tMax 100, and hits primitive k only; rays kRowPrimitives.. start at
-//   x = -4 and miss.
+//   z = 2.5, or the triangle (k,0,2) (k+0.5,0,2) (k,0.5,2), in object space; the row instance (instance 1,
+//   after a decoy no ray reaches) moves it by kRowShift along x (so object and world space differ, exactly);
+//   ray k starts at (kRowShift + k + 0.125, 0.125, 0) along +z, with tMin 0 and tMax 100, and hits primitive
+//   k only; rays kRowPrimitives.. start at x = -4 and miss.
 // Shaders: shaders/ser_row.glsl (bindings 0 TLAS, 1 kRowWords words per ray, 2 control words).
 #pragma once
 
@@ -35,6 +35,8 @@ inline constexpr float kRowMotionShift = 4;     // RowGeometry::MovingTriangles
 // to kRowShift + kRowMotionShift at time 1 (matrix motion).
 enum class RowGeometry { Boxes, OpaqueTriangles, NonOpaqueTriangles, TransformedTriangles, MovingTriangles };
 Scene rowScene(RowGeometry geometry);
+// The row's instance: index 1 (instance 0 is a decoy no ray reaches) and its custom index.
+inline constexpr uint32_t kRowInstance = 1, kRowCustomIndex = 0x2A;
 inline bool rowRayHits(uint32_t ray) { return ray < kRowPrimitives; }
 // Where row ray i starts (shaders/ser_row.glsl, rowOrigin): under primitive i, or at x = -4 for the rays that miss.
 inline glm::vec3 rowRayOrigin(uint32_t ray) { return {rowRayHits(ray) ? kRowShift + float(ray) + 0.125f : -4.0f, 0.125f, 0.0f}; }
