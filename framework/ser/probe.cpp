@@ -3,6 +3,7 @@
 #include "framework/capture/scene_program.h"
 #include "framework/engine/ray_dispatch.h"
 #include "framework/ser/expectation.h"
+#include "framework/ser/reorder.h"
 
 namespace ser {
 
@@ -73,11 +74,11 @@ bool hintFromHit(ProbeHint h) {
 
 const char* probeHintName(ProbeHint h) {
   switch (h) {
-    case ProbeHint::Zero: return "zero";
-    case ProbeHint::AllOnes: return "all_ones";
-    case ProbeHint::AboveBits: return "above_bits";
-    case ProbeHint::Uniform: return "uniform";
-    case ProbeHint::PerLane: return "per_lane";
+    case ProbeHint::Zero:
+    case ProbeHint::AllOnes:
+    case ProbeHint::AboveBits:
+    case ProbeHint::Uniform:
+    case ProbeHint::PerLane: return hintName(HintKind(uint32_t(h)));  // the five of reorder.h, same values
     case ProbeHint::InstanceId: return "instance_id";
     case ProbeHint::GeometryIndex: return "geometry_index";
     case ProbeHint::SbtRecord: return "sbt_record";
