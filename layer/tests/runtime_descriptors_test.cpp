@@ -17,14 +17,7 @@ TEST_F(RuntimeDescriptors, WritesCopiesAndTemplatesAreTracked) {
   // Four TLAS objects (never built: a descriptor only needs the handle).
   HostBuffer storage = createBuffer(4 * 4096, VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_STORAGE_BIT_KHR);
   VkAccelerationStructureKHR t[4];
-  for (uint32_t i = 0; i < 4; ++i) {
-    VkAccelerationStructureCreateInfoKHR ci{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_CREATE_INFO_KHR};
-    ci.buffer = storage.buffer;
-    ci.offset = i * 4096;  // VUID-VkAccelerationStructureCreateInfoKHR-offset-03734: a multiple of 256
-    ci.size = 4096;
-    ci.type = VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR;
-    ASSERT_EQ(vkCreateAccelerationStructureKHR(device, &ci, nullptr, &t[i]), VK_SUCCESS);
-  }
+  for (uint32_t i = 0; i < 4; ++i) ASSERT_EQ(createUnbuiltTlas(storage, i, &t[i]), VK_SUCCESS);
   const auto AS = VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR;
   const VkShaderStageFlags rg = VK_SHADER_STAGE_RAYGEN_BIT_KHR;
   VkDescriptorSetLayoutBinding bindings[3] = {{0, AS, 3, rg}, {1, AS, 1, rg}, {3, AS, 2, rg}};

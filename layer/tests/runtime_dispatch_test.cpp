@@ -132,12 +132,7 @@ TEST_F(RuntimeDispatch, DispatchInfoSideBufferAndSelector) {
     ASSERT_EQ(vkEndCommandBuffer(cb), VK_SUCCESS);
     if (round == 1)
       for (uint32_t i = 0; i < kLate; ++i) {
-        VkAccelerationStructureCreateInfoKHR ci{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_CREATE_INFO_KHR};
-        ci.buffer = lateStorage.buffer;
-        ci.offset = i * 4096;  // VUID-VkAccelerationStructureCreateInfoKHR-offset-03734: a multiple of 256
-        ci.size = 4096;
-        ci.type = VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR;
-        ASSERT_EQ(vkCreateAccelerationStructureKHR(device, &ci, nullptr, &late[i]), VK_SUCCESS);
+        ASSERT_EQ(createUnbuiltTlas(lateStorage, i, &late[i]), VK_SUCCESS);
         VkAccelerationStructureDeviceAddressInfoKHR ai{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_DEVICE_ADDRESS_INFO_KHR};
         ai.accelerationStructure = late[i];
         lateAddresses.insert(vkGetAccelerationStructureDeviceAddressKHR(device, &ai));

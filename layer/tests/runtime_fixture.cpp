@@ -318,6 +318,15 @@ VkAccelerationStructureInstanceKHR RuntimeTest::identityInstance(VkDeviceAddress
   return v;
 }
 
+VkResult RuntimeTest::createUnbuiltTlas(const HostBuffer& storage, uint32_t slot, VkAccelerationStructureKHR* out) {
+  VkAccelerationStructureCreateInfoKHR ci{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_CREATE_INFO_KHR};
+  ci.buffer = storage.buffer;
+  ci.offset = VkDeviceSize(slot) * 4096;  // VUID-VkAccelerationStructureCreateInfoKHR-offset-03734: a multiple of 256
+  ci.size = 4096;
+  ci.type = VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR;
+  return vkCreateAccelerationStructureKHR(device, &ci, nullptr, out);
+}
+
 VkResult RuntimeTest::createOutSetLayout(bool tlas, VkDescriptorSetLayout* dsl) {
   const VkDescriptorSetLayoutBinding bindings[2] = {
       {0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_RAYGEN_BIT_KHR},

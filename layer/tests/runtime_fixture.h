@@ -52,6 +52,9 @@ class RuntimeTest : public ::testing::Test {
   // A TLAS of instances[first..], built from an instance buffer holding all of them (primitiveOffset
   // skips the first ones) and waited for; the instance buffer is freed right after the build.
   Accel buildTlas(std::span<const VkAccelerationStructureInstanceKHR> instances, uint32_t first = 0);
+  // An unbuilt TLAS object in the 4096 bytes at slot * 4096 of storage (a descriptor or the layer's TLAS list
+  // only needs the handle).
+  VkResult createUnbuiltTlas(const HostBuffer& storage, uint32_t slot, VkAccelerationStructureKHR* out);
   // Identity transform moved to x, mask 0xFF, no flags, SBT offset 0.
   static VkAccelerationStructureInstanceKHR identityInstance(VkDeviceAddress blas, uint32_t customIndex, float x = 0.0f);
   // Raygen-stage set layout: a storage buffer at binding 0 and, with tlas, an acceleration structure at 1.
