@@ -5,9 +5,6 @@
 // marker. The probe then adds kIncomingPayloadAdd, and ray generation must see both (the payload it passed is
 // the one the executed shader wrote). The payload operand names a payload variable of the shader, incoming ones
 // included (GLSL_EXT/NV_shader_invocation_reorder, hitObjectExecuteShader*).
-#include <bit>
-#include <string>
-
 #include "framework/compare/expectations.h"
 #include "framework/core/case.h"
 #include "framework/ser/row_pipelines.h"
@@ -33,11 +30,8 @@ Result checkIncoming(Session& s, Dialect d, Stage stage) {
     e.equalHex(i, "incoming payload right after the execute", marker, r[1]);
     e.equalHex(i, "payload back in ray generation", marker + kIncomingPayloadAdd, r[3]);
     // The object's ray: closest-hit, the incoming ray (row ray i); miss, the traced row ray i % 16.
-    const glm::vec3 origin = rowRayOrigin(stage == Stage::ClosestHit ? i : i % kRowPrimitives), direction{0, 0, 1};
-    for (int c = 0; c < 3; ++c) {
-      e.equalHex(i, "world ray origin[" + std::to_string(c) + "]", std::bit_cast<uint32_t>(origin[c]), r[4 + c]);
-      e.equalHex(i, "world ray direction[" + std::to_string(c) + "]", std::bit_cast<uint32_t>(direction[c]), r[7 + c]);
-    }
+    expectRowVec3(e, i, "world ray origin", rowRayOrigin(stage == Stage::ClosestHit ? i : i % kRowPrimitives), &r[4]);
+    expectRowVec3(e, i, "world ray direction", {0, 0, 1}, &r[7]);
   }
   return e.result();
 }

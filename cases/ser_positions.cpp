@@ -15,7 +15,6 @@
 // every order of those operations is exact (identity rows, dyadic values), so this too is bit-exact.
 // NV SER has no such getter. Needs VK_KHR_ray_tracing_position_fetch (and ray query for from_query).
 #include <bit>
-#include <string>
 
 #include "framework/compare/expectations.h"
 #include "framework/core/case.h"
@@ -58,9 +57,7 @@ Result checkPositions(Session& s, const Form& f) {
       e.equal(i, "probe ran", 1, r[13]);
       e.equalHex(i, "execute payload (hit record 1's closest-hit)", kRowHitMarker | k, r[14]);
       e.equalHex(i, "payload back in ray generation (the probe's marker)", kQueryStageMarker, r[3]);
-      const glm::vec3 origin = rowRayOrigin(k);  // the query's, so the object's world ray origin
-      for (int c = 0; c < 3; ++c)
-        e.equalHex(i, "world ray origin[" + std::to_string(c) + "]", std::bit_cast<uint32_t>(origin[c]), r[25 + c]);
+      expectRowVec3(e, i, "world ray origin", rowRayOrigin(k), &r[25]);  // the query's, so the object's
     } else if (!rowRayHits(i)) {
       // A trace misses (the miss shader runs); a query commits nothing (an empty object: nothing runs).
       const bool emptyObject = f.fromQuery;

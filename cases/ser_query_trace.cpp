@@ -90,9 +90,7 @@ Result checkInStage(Session& s, Stage stage) {
     e.equalHex(i, "t-max (the committed t, 2.0)", kTwo, r[6]);
     e.equalHex(i, "execute payload (hit record 1's closest-hit)", kRowHit2Marker | k, r[4]);
     e.equalHex(i, "payload back in ray generation (the probe's marker)", kQueryStageMarker, r[3]);
-    const glm::vec3 origin = rowRayOrigin(k);  // the query's, so the object's world ray origin
-    for (int c = 0; c < 3; ++c)
-      e.equalHex(i, "world ray origin[" + std::to_string(c) + "]", std::bit_cast<uint32_t>(origin[c]), r[7 + c]);
+    expectRowVec3(e, i, "world ray origin", rowRayOrigin(k), &r[7]);  // the query's, so the object's
   }
   return e.result();
 }

@@ -1,5 +1,7 @@
 #include "framework/ser/row.h"
 
+#include <bit>
+
 namespace ser {
 
 Scene rowScene(RowGeometry geometry) {
@@ -80,6 +82,11 @@ std::vector<uint32_t> runRowLaunch(Session& session, const FeatureSet& features,
   for (size_t h = 0; h < (p.secondClosestHit ? 2u : 1u); ++h) d.sbt.hit.push_back({group++, {}});
   d.launch = launch;
   return dispatch(session, d).read<uint32_t>(1, outputWords);
+}
+
+void expectRowVec3(Expectations& e, size_t ray, std::string_view field, glm::vec3 expected, const uint32_t* words) {
+  for (int c = 0; c < 3; ++c)
+    e.equalHex(ray, std::string(field) + "[" + std::to_string(c) + "]", std::bit_cast<uint32_t>(expected[c]), words[c]);
 }
 
 }  // namespace ser

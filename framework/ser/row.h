@@ -12,8 +12,10 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "framework/compare/expectations.h"
 #include "framework/engine/ray_dispatch.h"
 #include "framework/scene/scene.h"
 #include "framework/ser/probe.h"
@@ -40,6 +42,9 @@ inline constexpr uint32_t kRowInstance = 1, kRowCustomIndex = 0x2A;
 inline bool rowRayHits(uint32_t ray) { return ray < kRowPrimitives; }
 // Where row ray i starts (shaders/ser_row.glsl, rowOrigin): under primitive i, or at x = -4 for the rays that miss.
 inline glm::vec3 rowRayOrigin(uint32_t ray) { return {rowRayHits(ray) ? kRowShift + float(ray) + 0.125f : -4.0f, 0.125f, 0.0f}; }
+// Checks the three words at `words` (a vec3 a row probe wrote with floatBitsToUint) bit for bit against
+// `expected`, as "field[0]" .. "field[2]" of ray i.
+void expectRowVec3(Expectations& e, size_t ray, std::string_view field, glm::vec3 expected, const uint32_t* words);
 
 // One pipeline: raygen, one miss, one hit group of closest-hit plus an optional any-hit or intersection.
 // Groups: raygen 0, the misses, then the hit groups; each group is the record of its index in its region.
