@@ -14,7 +14,7 @@ SER_CONST uint kRowWords = 32u;        // written per ray
 SER_CONST uint kRowControlWords = 8u;  // the control buffer
 SER_CONST float kRowShift = 64.0;      // the instance's translation along x
 // What the closest-hit and miss record-from-query probes leave in their incoming payload
-// (shaders/ser_query_stage.glsl, ser_positions_stage.glsl).
+// (shaders/ser_query_stage.glsl).
 SER_CONST uint kQueryStageMarker = 0x5157u;
 
 // Word j of primitive k; a float lane gets finite, normal float bits.

@@ -36,7 +36,8 @@ RowPipeline attributePipeline(std::optional<Dialect> d, const AttributeType& t);
 // Triangle vertex positions (position fetch): EXT or, with no dialect, core ray tracing. NV has no getter.
 // fromQuery (EXT): the object is recorded from a ray query instead of traced.
 RowPipeline positionsPipeline(std::optional<Dialect> d, bool fromQuery = false);
-// The same from a query in a closest-hit or miss shader (EXT): shaders/ser_positions_stage.*, words in its header.
+// The same from a query in a closest-hit or miss shader (EXT): shaders/ser_positions_stage.*, words in
+// shaders/ser_query_stage.glsl (STAGE_POSITIONS).
 RowPipeline positionsStagePipeline(Stage stage);
 RowPipeline sbtIndexPipeline(Dialect d);
 // No dialect: the core twin (traceRayEXT; the closest-hit or miss marks the payload: word 5).
