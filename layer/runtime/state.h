@@ -32,6 +32,11 @@ inline constexpr uint32_t kMaxSlots = UINT32_MAX / kSlotBytes;
 inline constexpr uint32_t kDispatchHeaderWords = 24;
 inline constexpr uint32_t kEntryTableWord = 17;  // words 17-18: the AS entry table's address
 inline constexpr uint32_t kAsEntryWords = 8;
+// An address as the shaders read it: two words, low then high (DESIGN.md).
+inline void putAddress(uint32_t* w, VkDeviceAddress a) {
+  w[0] = static_cast<uint32_t>(a);
+  w[1] = static_cast<uint32_t>(a >> 32);
+}
 inline constexpr uint32_t kInstanceBytes = 64;   // sizeof(VkAccelerationStructureInstanceKHR)
 inline constexpr uint32_t kMinSelectorRecords = 64;
 

@@ -16,11 +16,6 @@ uint32_t liveTlasCount(const DeviceData& dev) {
 
 namespace {
 
-void putAddress(uint32_t* w, VkDeviceAddress a) {
-  w[0] = static_cast<uint32_t>(a);
-  w[1] = static_cast<uint32_t>(a >> 32);
-}
-
 void fillEntry(const DeviceData& dev, uint32_t* entry, VkAccelerationStructureKHR as) {
   for (uint32_t i = 0; i < kAsEntryWords; ++i) entry[i] = 0;
   auto it = dev.accels.find(as);

@@ -14,11 +14,6 @@ uint32_t liveTlasCount(const DeviceData& dev);     // submit.cpp
 
 namespace {
 
-void putAddress(uint32_t* w, VkDeviceAddress a) {
-  w[0] = static_cast<uint32_t>(a);
-  w[1] = static_cast<uint32_t>(a >> 32);
-}
-
 // The slots' first access is by the ray tracing shaders after the fill; an earlier dispatch that used the
 // same memory (a resubmission of this command buffer) is ordered before the fill.
 void fillBarriers(DeviceData& dev, VkCommandBuffer cb, bool before) {
@@ -80,7 +75,8 @@ bool prepareDispatch(DeviceData& dev, VkCommandBuffer cb, CmdState& cmd, const P
     dev.vt.CmdFillBuffer(cb, side.buffer, side.offset, VkDeviceSize(slots) * 4, 0);  // every mode NONE
     fillBarriers(dev, cb, false);
   }
-  const uint32_t addr[2] = {static_cast<uint32_t>(info.address), static_cast<uint32_t>(info.address >> 32)};
+  uint32_t addr[2];
+  putAddress(addr, info.address);
   // VUID-vkCmdPushConstants-offset-01795: every stage whose range holds these bytes.
   dev.vt.CmdPushConstants(cb, pi.pushLayout, pi.pushStages, dev.pushOffset, 8, addr);
   if (rec.needsSelector) dev.selector.wanted = std::max(dev.selector.wanted, selectorRecordsFor(rec.hitRecords));
