@@ -1,11 +1,13 @@
-// ser.<dialect>.fuzz.seed_<n>: generated hit-object programs (framework/fuzz, issue 28). Seed n gives one program
-// (both dialects from it: EXT's fused forms and set-index spelled as NV has them, or left out) of 32 lanes over
-// the fuzz scene; every getter value and every executed shader's payload words it writes is checked against
-// the program run on the CPU against the reference model (framework/fuzz/interpret.h), each under its source.
-// Seeds: kFuzzCiSeeds (the full tier), or SER_FUZZ_SEEDS=FIRST[:COUNT] (runner/run --fuzz) in their place.
-// ser.<dialect>.fuzz_vm.seed_<first>.programs_<n>: the same programs interpreted (framework/fuzz/bytecode.h), n of
-// them in one dispatch of one pipeline, each checked as its compiled twin is; seeds kFuzzVmCiSeeds, or the same
-// SER_FUZZ_SEEDS range in batches of kFuzzVmBatch.
+// Generated hit-object programs (framework/fuzz, issue 28), every word checked against the same program run on the
+// CPU against the reference model (framework/fuzz/interpret.h), each under its source. Both dialects from one
+// program (EXT's fused forms and set-index spelled as NV has them, or left out), 32 lanes over the fuzz scene.
+// ser.<dialect>.fuzz.seed_<n>: seed n's program compiled (shaders/fuzz.rgen's BODY); seeds kFuzzCiSeeds.
+// ser.<dialect>.fuzz_vm.seed_<first>.programs_<n>: n programs interpreted (framework/fuzz/bytecode.h) by one
+// fixed shader in one dispatch, each checked as its compiled twin is; seeds kFuzzVmCiSeeds in batches of
+// kFuzzVmBatch. SER_FUZZ_SEEDS=FIRST[:COUNT] (runner/run --fuzz) replaces both ranges; SER_FUZZ_MINIMISE=DIR
+// (runner/run --fuzz-minimise) minimises each failing interpreted program into DIR (framework/fuzz/repro.h);
+// SER_FUZZ_REPLAY=FILE (runner/run --fuzz-replay) adds ser.<dialect>.fuzz_replay.{compiled,interpreted}, the
+// program of FILE both ways.
 #include <cstdlib>
 #include <string>
 
@@ -15,7 +17,10 @@
 #include "framework/engine/ray_dispatch.h"
 #include "framework/fuzz/bytecode.h"
 #include "framework/fuzz/interpret.h"
+#include "framework/fuzz/minimise.h"
 #include "framework/fuzz/program.h"
+#include "framework/fuzz/program_text.h"
+#include "framework/fuzz/repro.h"
 #include "framework/fuzz/scene.h"
 #include "framework/ser/probe.h"
 #include "shaders/fuzz.h"
@@ -28,6 +33,8 @@ namespace {
 constexpr uint64_t kFuzzCiFirst = 1, kFuzzCiSeeds = 5;
 // Interpreted: 2,000 programs a dialect in CI; 1,000 programs a dispatch (32,000 lanes).
 constexpr uint64_t kFuzzVmCiSeeds = 2000, kFuzzVmBatch = 1000;
+// Failing programs of one batch that are minimised (each takes a few dozen dispatches of its candidates).
+constexpr uint64_t kMinimisedPerBatch = 3;
 
 void fuzzShaders(RayProgram& r) {
   r.miss = {{VK_SHADER_STAGE_MISS_BIT_KHR, "fuzz.rmiss", {}}};
@@ -48,40 +55,6 @@ RayProgram fuzzProgram(const fuzz::Program& p, Dialect d) {
   return r;
 }
 
-// Primitive culling where the program's rays may skip triangles or AABBs (raytraversal.adoc, Ray Primitive Culling).
-FeatureSet fuzzFeatures(bool skips, Dialect d) {
-  FeatureSet f{Feature::RayTracingPipeline, dialectFeature(d)};
-  if (skips) f.add(Feature::PrimitiveCulling);
-  return f;
-}
-
-Result runFuzz(Session& session, uint64_t seed, Dialect d) {
-  const fuzz::Program p = fuzz::generate(seed);
-  const Scene& scene = fuzz::fuzzScene();
-  RayDispatch x;
-  x.features = fuzzFeatures(p.skipsPrimitives, d);
-  x.program = fuzzProgram(p, d);
-  x.scene = &scene;
-  x.buffers = sceneInputs(scene);
-  x.buffers[0] = BufferSpec::input(1, p.rays);  // the lanes' rays in place of the scene's
-  const size_t words = size_t(kFuzzLanes) * p.wordsPerLane;
-  x.buffers.push_back(BufferSpec::output(5, words * 4, 0xA5));
-  x.buffers.push_back(BufferSpec::input(6, p.control));
-  x.sbt = sceneSbtFor(x.program, scene);
-  x.launch.width = kFuzzLanes;
-  const DispatchOutputs& out = dispatch(session, x);
-  Expectations e("lane");
-  auto stats = std::make_shared<ErrorStats>();
-  fuzz::checkProgram(p, d, out.read<uint32_t>(5, words), e, *stats);
-  Result r = e.result();
-  r.message = "seed " + std::to_string(seed) + " (" + std::to_string(p.body.size()) + " statements, " +
-              std::to_string(p.raysPerLane) + " rays and " + std::to_string(p.wordsPerLane) +
-              " words a lane; replay: runner/run --fuzz " + std::to_string(seed) + " --filter 'ser." + dialectName(d) +
-              ".fuzz.*'): " + r.message;
-  r.errors = stats;
-  return r;
-}
-
 RayProgram fuzzVmProgram(Dialect d) {
   RayProgram r;
   r.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "fuzz_vm.rgen", {{"DIALECT", d == Dialect::Ext ? "EXT" : "NV"}}};
@@ -89,16 +62,55 @@ RayProgram fuzzVmProgram(Dialect d) {
   return r;
 }
 
-// Programs first..first+count-1, interpreted in one dispatch: each checked alone (its own expectations), the
-// case as strong as its worst program; the message names every program that did not pass and its replay.
-Result runFuzzVm(Session& session, uint64_t first, uint64_t count, Dialect d) {
-  std::vector<fuzz::Program> programs;
+// Primitive culling where the program's rays may skip triangles or AABBs (raytraversal.adoc, Ray Primitive Culling).
+FeatureSet fuzzFeatures(bool skips, Dialect d) {
+  FeatureSet f{Feature::RayTracingPipeline, dialectFeature(d)};
+  if (skips) f.add(Feature::PrimitiveCulling);
+  return f;
+}
+
+RayDispatch fuzzDispatch(RayProgram program, bool skips, Dialect d) {
+  const Scene& scene = fuzz::fuzzScene();
+  RayDispatch x;
+  x.features = fuzzFeatures(skips, d);
+  x.program = std::move(program);
+  x.scene = &scene;
+  x.buffers = sceneInputs(scene);
+  x.sbt = sceneSbtFor(x.program, scene);
+  x.launch.width = kFuzzLanes;
+  return x;
+}
+
+// One program's words judged alone; `stats` gathers the float errors.
+Result judge(const fuzz::Program& p, Dialect d, const std::vector<uint32_t>& words, ErrorStats& stats) {
+  Expectations e("lane");
+  fuzz::checkProgram(p, d, words, e, stats);
+  return e.result();
+}
+
+Result runCompiled(Session& session, const fuzz::Program& p, Dialect d, const std::string& replay) {
+  RayDispatch x = fuzzDispatch(fuzzProgram(p, d), p.skipsPrimitives, d);
+  x.buffers[0] = BufferSpec::input(1, p.rays);  // the lanes' rays in place of the scene's
+  const size_t words = size_t(kFuzzLanes) * p.wordsPerLane;
+  x.buffers.push_back(BufferSpec::output(5, words * 4, 0xA5));
+  x.buffers.push_back(BufferSpec::input(6, p.control));
+  const DispatchOutputs out = dispatchOnce(session, x);
+  auto stats = std::make_shared<ErrorStats>();
+  Result r = judge(p, d, out.read<uint32_t>(5, words), *stats);
+  r.message = "seed " + std::to_string(p.seed) + " (" + std::to_string(fuzz::statementCount(p.body)) + " statements, " +
+              std::to_string(p.raysPerLane) + " rays and " + std::to_string(p.wordsPerLane) + " words a lane; replay: " +
+              replay + "): " + r.message;
+  r.errors = stats;
+  return r;
+}
+
+// The programs interpreted in one dispatch: each one's verdict.
+std::vector<Result> interpret(Session& session, const std::vector<fuzz::Program>& programs, Dialect d, ErrorStats& stats) {
   std::vector<FuzzVmProgram> table;
   std::vector<uint32_t> code, control;
   std::vector<Ray> rays;
   size_t words = 0;
-  for (uint64_t seed = first; seed < first + count; ++seed) {
-    fuzz::Program p = fuzz::generate(seed);
+  for (const fuzz::Program& p : programs) {
     const std::vector<uint32_t> c = fuzz::encode(p, d);
     FuzzVmProgram t{};
     t.code = static_cast<uint32_t>(code.size() / kFuzzVmWords);
@@ -116,45 +128,73 @@ Result runFuzzVm(Session& session, uint64_t first, uint64_t count, Dialect d) {
     control.insert(control.end(), p.control.begin(), p.control.end());
     words += size_t(kFuzzLanes) * p.wordsPerLane;
     table.push_back(t);
-    programs.push_back(std::move(p));
   }
-  const Scene& scene = fuzz::fuzzScene();
-  RayDispatch x;
-  x.features = fuzzFeatures(true, d);
-  x.program = fuzzVmProgram(d);
-  x.scene = &scene;
-  x.buffers = sceneInputs(scene);
+  RayDispatch x = fuzzDispatch(fuzzVmProgram(d), true, d);
   x.buffers[0] = BufferSpec::input(1, rays);
   x.buffers.push_back(BufferSpec::output(5, words * 4, 0xA5));
   x.buffers.push_back(BufferSpec::input(6, control));
   x.buffers.push_back(BufferSpec::input(7, code));
   x.buffers.push_back(BufferSpec::input(8, table));
-  x.sbt = sceneSbtFor(x.program, scene);
-  x.launch.width = kFuzzLanes;
-  x.launch.height = static_cast<uint32_t>(count);
-  const DispatchOutputs& out = dispatch(session, x);
-  const std::vector<uint32_t> all = out.read<uint32_t>(5, words);
+  x.launch.height = static_cast<uint32_t>(programs.size());
+  const std::vector<uint32_t> all = dispatchOnce(session, x).read<uint32_t>(5, words);
+  std::vector<Result> out;
+  for (size_t i = 0; i < programs.size(); ++i) {
+    const size_t n = size_t(kFuzzLanes) * programs[i].wordsPerLane;
+    out.push_back(judge(programs[i], d, {all.begin() + table[i].outWord, all.begin() + table[i].outWord + n}, stats));
+  }
+  return out;
+}
 
+int rank(Status s) { return s == Status::Fail ? 3 : s == Status::CompatibilityWarning ? 2 : s == Status::QualityWarning ? 1 : 0; }
+
+// Minimises a program whose verdict was `status` (interpreted: each round's candidates in one dispatch) and writes
+// the reproduction to dir; returns what to add to the case's message.
+std::string minimiseInto(Session& session, const std::string& dir, const fuzz::Program& p, Dialect d, Status status) {
+  ErrorStats scratch;
+  fuzz::MinimiseStats st;
+  const fuzz::Program m = fuzz::minimise(p, [&](const std::vector<fuzz::Program>& c) {
+    std::vector<bool> fails;
+    for (const Result& r : interpret(session, c, d, scratch)) fails.push_back(r.status == status);
+    return fails;
+  }, &st);
+  const Result verdict = interpret(session, {m}, d, scratch).front();
+  const std::string how = "minimised from " + std::to_string(st.statementsBefore) + " to " + std::to_string(st.statementsAfter) +
+                          " statements in " + std::to_string(st.rounds) + " rounds (" + std::to_string(st.candidates) + " candidates)";
+  try {
+    const std::vector<std::string> files = fuzz::writeReproduction(dir, m, p, d, verdict, how);
+    return " [" + how + ": " + files[3] + "; replay: " + fuzz::replayCommand(files[1], d) + "]";
+  } catch (const std::exception& e) {
+    return " [" + how + "; the reproduction was not written: " + e.what() + "]";
+  }
+}
+
+// Programs first..first+count-1, interpreted in one dispatch: each checked alone (its own expectations), the
+// case as strong as its worst program; the message names every program that did not pass and its replay.
+Result runFuzzVm(Session& session, uint64_t first, uint64_t count, Dialect d) {
+  std::vector<fuzz::Program> programs;
+  for (uint64_t seed = first; seed < first + count; ++seed) programs.push_back(fuzz::generate(seed));
   auto stats = std::make_shared<ErrorStats>();
+  const std::vector<Result> results = interpret(session, programs, d, *stats);
+  const char* minimiseDir = std::getenv("SER_FUZZ_MINIMISE");
   auto sources = std::make_shared<SourceTally>();
   Status worst = Status::Pass;
-  const auto rank = [](Status s) { return s == Status::Fail ? 3 : s == Status::CompatibilityWarning ? 2 : s == Status::QualityWarning ? 1 : 0; };
   std::string failures;
   uint64_t notPassing = 0, checks = 0;
   for (size_t i = 0; i < programs.size(); ++i) {
-    const fuzz::Program& p = programs[i];
-    const size_t n = size_t(kFuzzLanes) * p.wordsPerLane;
-    const std::vector<uint32_t> mine(all.begin() + table[i].outWord, all.begin() + table[i].outWord + n);
-    Expectations e("lane");
-    fuzz::checkProgram(p, d, mine, e, *stats);
-    checks += e.checks();
-    Result r = e.result();
-    if (r.sources) sources->merge(*r.sources);
+    const Result& r = results[i];
+    if (r.sources) {
+      sources->merge(*r.sources);
+      for (const SourceTally::Count& c : r.sources->counts) checks += c.checks;
+    }
     if (r.status == Status::Pass) continue;
     if (rank(r.status) > rank(worst)) worst = r.status;
-    if (++notPassing <= 3)
-      failures += "; seed " + std::to_string(p.seed) + " " + std::string(statusName(r.status)) + " (replay: runner/run --fuzz " +
-                  std::to_string(p.seed) + " --filter 'ser." + dialectName(d) + ".fuzz*'): " + r.message;
+    if (++notPassing > 3) continue;
+    const uint64_t seed = programs[i].seed;
+    failures += "; seed " + std::to_string(seed) + " " + std::string(statusName(r.status)) + " (replay: runner/run --fuzz " +
+                std::to_string(seed) + " --filter 'ser." + dialectName(d) + ".fuzz*')";
+    if (minimiseDir && *minimiseDir && notPassing <= kMinimisedPerBatch)
+      failures += minimiseInto(session, minimiseDir, programs[i], d, r.status);
+    failures += ": " + r.message;
   }
   Result r{worst, std::to_string(count) + " interpreted programs (seeds " + std::to_string(first) + ".." +
                       std::to_string(first + count - 1) + "), " + std::to_string(checks) + " checks: " +
@@ -166,7 +206,7 @@ Result runFuzzVm(Session& session, uint64_t first, uint64_t count, Dialect d) {
 
 // SER_FUZZ_SEEDS=FIRST[:COUNT] (COUNT 1 when left out); malformed: the CI range, and the case list says nothing
 // of it, so runner/run --fuzz checks the text before it sets it.
-std::pair<uint64_t, uint64_t> fuzzSeeds(uint64_t ciSeeds = kFuzzCiSeeds) {
+std::pair<uint64_t, uint64_t> fuzzSeeds(uint64_t ciSeeds) {
   const char* v = std::getenv("SER_FUZZ_SEEDS");
   if (!v || !*v) return {kFuzzCiFirst, ciSeeds};
   char* end = nullptr;
@@ -179,13 +219,14 @@ std::pair<uint64_t, uint64_t> fuzzSeeds(uint64_t ciSeeds = kFuzzCiSeeds) {
 
 std::vector<Case> fuzzFamily() {
   std::vector<Case> cases;
-  const auto [first, count] = fuzzSeeds();
+  const auto [first, count] = fuzzSeeds(kFuzzCiSeeds);
   for (Dialect d : {Dialect::Ext, Dialect::Nv})
     for (uint64_t seed = first; seed < first + count; ++seed) {
       CaseParams params{.dialect = d, .family = "fuzz", .seed = seed};
+      const std::string replay = "runner/run --fuzz " + std::to_string(seed) + " --filter 'ser." + dialectName(d) + ".fuzz.*'";
       cases.push_back({params, fuzzFeatures(fuzz::skipsPrimitives(seed), d), nullptr,
                        [seed, d] { return fuzzProgram(fuzz::generate(seed), d).shaders(); },
-                       [seed, d](Session& s) { return runFuzz(s, seed, d); }});
+                       [seed, d, replay](Session& s) { return runCompiled(s, fuzz::generate(seed), d, replay); }});
     }
   return cases;
 }
@@ -203,7 +244,42 @@ std::vector<Case> fuzzVmFamily() {
   return cases;
 }
 
+// SER_FUZZ_REPLAY=FILE: its program compiled and interpreted, in both dialects. A file that cannot be read makes
+// cases that fail saying so (runner/run --fuzz-replay checks it first and exits 2).
+std::vector<Case> fuzzReplayFamily() {
+  const char* file = std::getenv("SER_FUZZ_REPLAY");
+  if (!file || !*file) return {};
+  auto program = std::make_shared<fuzz::Program>();
+  std::string error;
+  try {
+    *program = fuzz::readProgramFile(file);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  std::vector<Case> cases;
+  for (Dialect d : {Dialect::Ext, Dialect::Nv})
+    for (const bool compiled : {true, false}) {
+      CaseParams params{.dialect = d, .family = "fuzz_replay", .check = compiled ? "compiled" : "interpreted"};
+      const std::string replay = fuzz::replayCommand(file, d);
+      cases.push_back({params, fuzzFeatures(error.empty() ? program->skipsPrimitives || !compiled : false, d), nullptr,
+                       [program, d, compiled, error] {
+                         if (!error.empty()) return std::vector<ShaderModule>{};
+                         return (compiled ? fuzzProgram(*program, d) : fuzzVmProgram(d)).shaders();
+                       },
+                       [program, d, compiled, error, replay](Session& s) {
+                         if (!error.empty()) return Result::error(error);
+                         if (compiled) return runCompiled(s, *program, d, replay);
+                         ErrorStats stats;
+                         Result r = interpret(s, {*program}, d, stats).front();
+                         r.message = "interpreted (replay: " + replay + "): " + r.message;
+                         return r;
+                       }});
+    }
+  return cases;
+}
+
 }  // namespace
 SER_FAMILY(fuzzFamily);
 SER_FAMILY(fuzzVmFamily);
+SER_FAMILY(fuzzReplayFamily);
 }  // namespace ser

@@ -34,6 +34,7 @@
 #include "framework/core/input_error.h"
 #include "framework/core/tier.h"
 #include "framework/core/session.h"
+#include "framework/fuzz/program_text.h"
 #include "framework/vk/device.h"
 #include "framework/vk/instance.h"
 #include "framework/vk/validation.h"
@@ -184,6 +185,15 @@ int main(int argc, char** argv) {
             return "";
           },
           "FIRST[:COUNT]"));
+  std::string fuzzMinimise, fuzzReplay;
+  app.add_option("--fuzz-minimise", fuzzMinimise,
+                 "minimise each failing interpreted program (ser.<d>.fuzz_vm.*, up to 3 a batch) and write its reproduction "
+                 "(standalone GLSL, program, expected output, replay command) into DIR (SER_FUZZ_MINIMISE)")
+      ->type_name("DIR");
+  app.add_option("--fuzz-replay", fuzzReplay,
+                 "the program of FILE (a reproduction's .program) as ser.<d>.fuzz_replay.{compiled,interpreted} "
+                 "(SER_FUZZ_REPLAY); alone, selects them")
+      ->type_name("FILE");
   app.add_option("--tier", tier, "smoke, default or full: how much of the case space runs (README, \"Tiers\")")
       ->check(CLI::IsMember({"smoke", "default", "full"}))
       ->default_str("default");
@@ -264,6 +274,24 @@ int main(int argc, char** argv) {
     setenv("SER_FUZZ_SEEDS", fuzzSeeds.c_str(), 1);
     if (!app.count("--filter")) filter = "ser.*.fuzz.*";
     if (!app.count("--tier")) tier = "full";
+  }
+  if (!fuzzMinimise.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(fuzzMinimise, ec);
+    if (ec || !std::filesystem::is_directory(fuzzMinimise)) {
+      std::cerr << "ser-suite: --fuzz-minimise " << fuzzMinimise << ": not a directory that can be made"
+                << (ec ? " (" + ec.message() + ")" : std::string()) << "\n";
+      return ser::kExitBadInput;
+    }
+    setenv("SER_FUZZ_MINIMISE", fuzzMinimise.c_str(), 1);
+  }
+  if (!fuzzReplay.empty()) {
+    if (auto error = ser::fuzz::programFileError(fuzzReplay)) {
+      std::cerr << "ser-suite: --fuzz-replay: " << *error << "\n";
+      return ser::kExitBadInput;
+    }
+    setenv("SER_FUZZ_REPLAY", fuzzReplay.c_str(), 1);
+    if (!app.count("--filter") && fuzzSeeds.empty()) filter = "ser.*.fuzz_replay.*";
   }
   if (sourcesTable) {
     std::cout << ser::sourcesTable();

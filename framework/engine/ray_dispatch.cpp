@@ -123,18 +123,30 @@ DispatchOutputs PreparedDispatch::read() const {
   return out;
 }
 
+namespace {
+
+DispatchOutputs runOn(Device& device, DeviceCache& cache, const RayDispatch& d) {
+  const BuiltProgram& built = cache.program(device, d);
+  const VkAccelerationStructureKHR tlas = d.scene ? cache.accel(device, *d.scene).tlas() : VK_NULL_HANDLE;
+  PreparedDispatch prepared(device, d, tlas, built.layout, *built.pipeline);
+  device.submit([&](VkCommandBuffer cmd) { prepared.record(cmd); });
+  return prepared.read();
+}
+
+}  // namespace
+
 const DispatchOutputs& dispatch(Session& session, const RayDispatch& d) {
   Device& device = session.device(d.features);
   // Every case that reads these outputs depends on the program's modules, also when an earlier case ran it.
   for (const ShaderModule& s : d.program.shaders()) session.noteModule(s.name());
   DeviceCache& cache = session.cache();
-  return cache.outputs(d.key(), [&] {
-    const BuiltProgram& built = cache.program(device, d);
-    const VkAccelerationStructureKHR tlas = d.scene ? cache.accel(device, *d.scene).tlas() : VK_NULL_HANDLE;
-    PreparedDispatch prepared(device, d, tlas, built.layout, *built.pipeline);
-    device.submit([&](VkCommandBuffer cmd) { prepared.record(cmd); });
-    return prepared.read();
-  });
+  return cache.outputs(d.key(), [&] { return runOn(device, cache, d); });
+}
+
+DispatchOutputs dispatchOnce(Session& session, const RayDispatch& d) {
+  Device& device = session.device(d.features);
+  for (const ShaderModule& s : d.program.shaders()) session.noteModule(s.name());
+  return runOn(device, session.cache(), d);
 }
 
 }  // namespace ser

@@ -127,5 +127,8 @@ std::string bindingShape(const RayDispatch& d);
 // Runs `d` on the session's device (once per equal description and device) and returns its outputs, which
 // the session's cache owns: the reference outlives `d` (a temporary description is fine: gnu::no_dangling).
 [[gnu::no_dangling]] const DispatchOutputs& dispatch(Session& session, const RayDispatch& d);
+// The same, for outputs one case reads once (generated programs, thousands a run): the pipeline, scene and
+// device are the session's, the outputs are nobody's but the caller's, so memory stays one dispatch's.
+DispatchOutputs dispatchOnce(Session& session, const RayDispatch& d);
 
 }  // namespace ser

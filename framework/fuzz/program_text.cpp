@@ -2,6 +2,8 @@
 
 #include <bit>
 #include <charconv>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 #include <vector>
@@ -218,6 +220,29 @@ Program readProgram(std::string_view text) {
   }
   if (rd.at < rd.lines.size() && !rd.line().empty()) rd.fail("unexpected text after the rays");
   return p;
+}
+
+Program readProgramFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ProgramTextError(path + " is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ProgramTextError("cannot read " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return readProgram(text.str());
+  } catch (const ProgramTextError& e) {
+    throw ProgramTextError(path + ": " + e.what());
+  }
+}
+
+std::optional<std::string> programFileError(const std::string& path) {
+  try {
+    readProgramFile(path);
+    return std::nullopt;
+  } catch (const std::exception& e) {
+    return std::string(e.what());
+  }
 }
 
 }  // namespace ser::fuzz

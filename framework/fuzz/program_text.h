@@ -3,6 +3,7 @@
 // every statement, the rays of every lane.
 #pragma once
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -14,6 +15,11 @@ namespace ser::fuzz {
 std::string writeProgram(const Program& p);
 // Throws ProgramTextError naming the line of the first thing it cannot read.
 Program readProgram(std::string_view text);
+
+// Why the file holds no readable program (unreadable, a directory, malformed), or nothing.
+std::optional<std::string> programFileError(const std::string& path);
+// The program of a file programFileError accepts.
+Program readProgramFile(const std::string& path);
 
 struct ProgramTextError : std::runtime_error {
   using std::runtime_error::runtime_error;
