@@ -34,6 +34,7 @@
 #include "framework/core/input_error.h"
 #include "framework/core/tier.h"
 #include "framework/core/session.h"
+#include "framework/fuzz/coverage.h"
 #include "framework/fuzz/program_text.h"
 #include "framework/vk/device.h"
 #include "framework/vk/instance.h"
@@ -186,6 +187,10 @@ int main(int argc, char** argv) {
           },
           "FIRST[:COUNT]"));
   std::string fuzzMinimise, fuzzReplay;
+  bool fuzzCoverage = false;
+  app.add_flag("--fuzz-coverage", fuzzCoverage,
+               "print what the generated programs of the --fuzz range (default 1..2000) exercise: statements, getters, "
+               "flags, hint bits, and each dialect's SER instructions with their counts; no device");
   app.add_option("--fuzz-minimise", fuzzMinimise,
                  "minimise each failing interpreted program (ser.<d>.fuzz_vm.*, up to 3 a batch) and write its reproduction "
                  "(standalone GLSL, program, expected output, replay command) into DIR (SER_FUZZ_MINIMISE)")
@@ -274,6 +279,16 @@ int main(int argc, char** argv) {
     setenv("SER_FUZZ_SEEDS", fuzzSeeds.c_str(), 1);
     if (!app.count("--filter")) filter = "ser.*.fuzz.*";
     if (!app.count("--tier")) tier = "full";
+  }
+  if (fuzzCoverage) {
+    uint64_t first = 1, count = 2000;
+    if (!fuzzSeeds.empty()) {
+      const size_t colon = fuzzSeeds.find(':');
+      first = std::stoull(fuzzSeeds.substr(0, colon));
+      count = colon == std::string::npos ? 1 : std::stoull(fuzzSeeds.substr(colon + 1));
+    }
+    std::cout << ser::fuzz::coverageReport(first, count);
+    return ser::kExitOk;
   }
   if (!fuzzMinimise.empty()) {
     std::error_code ec;

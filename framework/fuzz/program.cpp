@@ -463,39 +463,4 @@ std::string emitBody(const Program& p, Dialect d) {
   return e.out;
 }
 
-void countCoverage(const Program& p, Dialect d, std::vector<std::pair<std::string, uint64_t>>& counts) {
-  std::map<std::string, uint64_t> c;
-  static const char* ops[] = {"record_empty", "trace", "record_miss", "set_index", "get", "reorder", "execute",
-                              "reorder_execute", "trace_reorder_execute", "set_payload", "if", "loop"};
-  std::function<void(const std::vector<Stmt>&)> walk = [&](const std::vector<Stmt>& body) {
-    for (const Stmt& s : body) {
-      if (s.op == Op::SetIndex && d != Dialect::Ext) continue;
-      c[std::string("op.") + ops[static_cast<int>(s.op)]]++;
-      if (s.op == Op::Get && !(s.getter == Getter::RayFlags && d != Dialect::Ext)) c[std::string("getter.") + getterName(s.getter)]++;
-      if (s.op == Op::Reorder || ((s.op == Op::ReorderExecute || s.op == Op::TraceReorderExecute) && s.reorder == ReorderForm::Hinted)) {
-        if (s.reorder != ReorderForm::Object) c["reorder.bits_" + std::to_string(s.bits)]++;
-        static const char* forms[] = {"hint", "object", "object_hint", "none", "hinted"};
-        c[std::string("reorder.form.") + forms[static_cast<int>(s.reorder)]]++;
-      }
-      if (s.op == Op::If) {
-        static const char* conds[] = {"control", "lane_mod", "is_hit", "is_miss", "not_empty", "loop_parity"};
-        c[std::string("if.") + conds[static_cast<int>(s.cond)]]++;
-      }
-      if (s.op == Op::Loop) c[s.divergentCount ? "loop.divergent_count" : "loop.uniform_count"]++;
-      walk(s.body);
-      walk(s.orElse);
-    }
-  };
-  walk(p.body);
-  forEachRay(p.body, 0, 0, 1, [&](const Stmt& s, uint32_t slot) {
-    for (uint32_t lane = 0; lane < kFuzzLanes; ++lane) {
-      const Ray& r = p.rays[size_t(lane) * p.raysPerLane + slot];
-      for (uint32_t bit = 1; bit <= kRaySkipAabbs; bit <<= 1)
-        if (r.flags & bit) c["flag." + hex(bit)]++;
-      if (s.op != Op::RecordMiss) c[(r.sbtOffset & 0xF) || (r.sbtStride & 0xF) != 1 ? "trace.sbt_offset_or_stride" : "trace.sbt_default"]++;
-    }
-  });
-  for (auto& [k, v] : c) counts.emplace_back(k, v);
-}
-
 }  // namespace ser::fuzz

@@ -100,7 +100,5 @@ Program generate(uint64_t seed);
 bool skipsPrimitives(uint64_t seed);
 // The statements of main() in `d` (shaders/fuzz.rgen's BODY): fused forms and set-index spelled as NV has them.
 std::string emitBody(const Program& p, Dialect d);
-// Counts of what the program exercises, by name ("op.trace", "getter.hit_kind", "flag.0x8", "reorder.bits_16").
-void countCoverage(const Program& p, Dialect d, std::vector<std::pair<std::string, uint64_t>>& counts);
 
 }  // namespace ser::fuzz
