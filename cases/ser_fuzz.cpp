@@ -94,6 +94,7 @@ Result runCompiled(Session& session, const fuzz::Program& p, Dialect d, const st
   const size_t words = size_t(kFuzzLanes) * p.wordsPerLane;
   x.buffers.push_back(BufferSpec::output(5, words * 4, 0xA5));
   x.buffers.push_back(BufferSpec::input(6, p.control));
+  x.buffers.push_back(BufferSpec::input(9, p.hits));
   const DispatchOutputs out = dispatchOnce(session, x);
   auto stats = std::make_shared<ErrorStats>();
   Result r = judge(p, d, out.read<uint32_t>(5, words), *stats);
@@ -109,6 +110,7 @@ std::vector<Result> interpret(Session& session, const std::vector<fuzz::Program>
   std::vector<FuzzVmProgram> table;
   std::vector<uint32_t> code, control;
   std::vector<Ray> rays;
+  std::vector<FuzzHitInput> hits;  // rays' twins
   size_t words = 0;
   for (const fuzz::Program& p : programs) {
     const std::vector<uint32_t> c = fuzz::encode(p, d);
@@ -125,6 +127,7 @@ std::vector<Result> interpret(Session& session, const std::vector<fuzz::Program>
     t.pt1 = p.traceInit[1];
     code.insert(code.end(), c.begin(), c.end());
     rays.insert(rays.end(), p.rays.begin(), p.rays.end());
+    hits.insert(hits.end(), p.hits.begin(), p.hits.end());
     control.insert(control.end(), p.control.begin(), p.control.end());
     words += size_t(kFuzzLanes) * p.wordsPerLane;
     table.push_back(t);
@@ -135,6 +138,7 @@ std::vector<Result> interpret(Session& session, const std::vector<fuzz::Program>
   x.buffers.push_back(BufferSpec::input(6, control));
   x.buffers.push_back(BufferSpec::input(7, code));
   x.buffers.push_back(BufferSpec::input(8, table));
+  x.buffers.push_back(BufferSpec::input(9, hits));
   x.launch.height = static_cast<uint32_t>(programs.size());
   const std::vector<uint32_t> all = dispatchOnce(session, x).read<uint32_t>(5, words);
   std::vector<Result> out;

@@ -17,6 +17,19 @@ SER_CONST uint kFuzzNoValue = 0xFFFF0000u;
 SER_CONST uint kFuzzNoRecord = 0xDEADBEEFu;  // what the program writes for the record handle of an empty object
 SER_CONST uint kFuzzLanes = 32u;
 
+// What NV record-hit is given for one lane's ray slot (the hit a trace of that ray makes, by the reference model):
+// rays[slot]'s twin. valid 0: the ray hits nothing the model is sure of, and the lane records an empty object.
+struct FuzzHitInput {
+  int instanceId;
+  int primitiveId;
+  int geometryIndex;
+  uint hitKind;
+  float t;
+  vec3 attributes;
+  uint sbtRecordIndex;  // the record hitObjectRecordHitWithIndexNV names (the hit's own xor the statement's value)
+  uint valid;
+};
+
 // Each run multiplies the word by an odd constant and adds its tag: a shader that runs twice, or not at all,
 // or for another record, leaves another word.
 SER_FN uint fuzzChain(uint before, uint tag) { return before * 747796405u + tag; }

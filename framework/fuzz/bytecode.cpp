@@ -105,6 +105,12 @@ struct Encoder {
         }
         break;
       case Op::SetPayload: emit(kVmSetPayload, s)[kVmValue] = s.value; break;
+      case Op::RecordHit: {
+        Instr& i = emit(kVmRecordHit, s);
+        i[kVmRay] = s.ray;
+        i[kVmValue] = s.value;
+        break;
+      }
       case Op::If: {
         const size_t at = out.size();
         Instr& i = emit(kVmIf, s);
@@ -153,8 +159,8 @@ std::vector<uint32_t> encode(const Program& p, Dialect d) {
   return words;
 }
 
-std::vector<Step> walkEncoded(const std::vector<uint32_t>& code, const std::vector<uint32_t>& control, uint32_t lane,
-                              const std::function<bool(uint32_t)>& tracedIsHit) {
+std::vector<Step> walkEncoded(const std::vector<uint32_t>& code, Dialect d, const std::vector<uint32_t>& control,
+                              uint32_t lane, const std::function<bool(uint32_t)>& tracedIsHit) {
   enum { kEmpty, kHit, kMiss };
   std::array<int, 3> kind{kEmpty, kEmpty, kEmpty};
   std::vector<Step> steps;
@@ -176,6 +182,10 @@ std::vector<Step> walkEncoded(const std::vector<uint32_t>& code, const std::vect
         steps.push_back({op, o, rayAt(i[kVmRay]), wordAt(i[kVmWord])});
         break;
       case kVmRecordMiss: kind[o] = kMiss; steps.push_back({op, o, rayAt(i[kVmRay]), kVmNoWord}); break;
+      case kVmRecordHit:
+        kind[o] = tracedIsHit(rayAt(i[kVmRay])) ? kHit : d == Dialect::Ext ? kMiss : kEmpty;
+        steps.push_back({op, o, rayAt(i[kVmRay]), kVmNoWord});
+        break;
       case kVmGet:
       case kVmExecute:
       case kVmReorderExecute: steps.push_back({op, o, kVmNoWord, wordAt(i[kVmWord])}); break;

@@ -19,12 +19,13 @@ std::vector<uint32_t> encode(const Program& p, Dialect d);
 
 // The instructions a lane executes, in order, when the encoded program runs (a CPU walk of the instructions as
 // fuzz_vm.rgen walks them): opcode, object, and the absolute ray slot and first word (kVmNoWord where none).
-// tracedIsHit(slot) says whether a trace of the lane's ray `slot` hits, which the conditions read. For tests.
+// tracedIsHit(slot) says whether a trace of the lane's ray `slot` hits (and so whether NV record-hit had a hit to
+// record there), which the conditions read. For tests.
 struct Step {
   uint32_t op, object, ray, word;
   bool operator==(const Step&) const = default;
 };
-std::vector<Step> walkEncoded(const std::vector<uint32_t>& code, const std::vector<uint32_t>& control, uint32_t lane,
-                              const std::function<bool(uint32_t)>& tracedIsHit);
+std::vector<Step> walkEncoded(const std::vector<uint32_t>& code, Dialect d, const std::vector<uint32_t>& control,
+                              uint32_t lane, const std::function<bool(uint32_t)>& tracedIsHit);
 
 }  // namespace ser::fuzz

@@ -20,12 +20,10 @@ std::string hex(uint32_t v) {
   return b;
 }
 
-bool traceLike(Op op) { return op == Op::Trace || op == Op::RecordMiss || op == Op::TraceReorderExecute; }
-
 void forEachRay(const std::vector<Stmt>& body, uint32_t base, uint32_t stride, uint32_t iterations,
                 const std::function<void(const Stmt&, uint32_t)>& f) {
   for (const Stmt& s : body) {
-    if (traceLike(s.op))
+    if (usesRay(s.op))
       for (uint32_t i = 0; i < iterations; ++i) f(s, base + s.ray + i * stride);
     if (s.op == Op::If) {
       forEachRay(s.body, base, stride, iterations, f);
@@ -68,7 +66,7 @@ void countCoverage(const Program& p, Dialect d, std::map<std::string, uint64_t>&
   const std::string suffix = ext ? "EXT" : "NV";
   const auto instr = [&](const std::string& name) { c["instruction." + name + suffix]++; };
   static const char* ops[] = {"record_empty", "trace", "record_miss", "set_index", "get", "reorder", "execute",
-                              "reorder_execute", "trace_reorder_execute", "set_payload", "if", "loop"};
+                              "reorder_execute", "trace_reorder_execute", "set_payload", "if", "loop", "record_hit"};
   const auto reorderThread = [&](ReorderForm f) { instr(f == ReorderForm::Hint ? "OpReorderThreadWithHint" : "OpReorderThreadWithHitObject"); };
   std::function<void(const std::vector<Stmt>&)> walk = [&](const std::vector<Stmt>& body) {
     for (const Stmt& s : body) {
@@ -108,6 +106,19 @@ void countCoverage(const Program& p, Dialect d, std::map<std::string, uint64_t>&
             instr("OpHitObjectTraceRay");
             reorderThread(s.reorder);
             instr("OpHitObjectExecuteShader");
+          }
+          break;
+        case Op::RecordHit:
+          if (ext) {
+            instr("OpHitObjectTraceRay");
+            if (s.value) {
+              instr("OpHitObjectIsEmpty");
+              instr("OpHitObjectGetShaderBindingTableRecordIndex");
+              instr("OpHitObjectSetShaderBindingTableRecordIndex");
+            }
+          } else {
+            instr(s.value ? "OpHitObjectRecordHitWithIndex" : "OpHitObjectRecordHit");
+            instr("OpHitObjectRecordEmpty");  // lanes with no hit to record
           }
           break;
         case Op::If:
@@ -167,8 +178,6 @@ const std::map<std::string, std::string>& notGenerated(Dialect d) {
       {"OpHitObjectTraceMotionReorderExecuteEXT", motion},
   };
   static const std::map<std::string, std::string> nv = {
-      {"OpHitObjectRecordHitNV", "NV record-hit: ser.nv.record_hit* cover it; not generated yet"},
-      {"OpHitObjectRecordHitWithIndexNV", "NV record-hit: ser.nv.record_hit_with_index* cover it; not generated yet"},
       {"OpHitObjectGetCurrentTimeNV", motion},
       {"OpHitObjectRecordMissMotionNV", motion},
       {"OpHitObjectTraceRayMotionNV", motion},

@@ -294,6 +294,37 @@ struct Interpreter {
         o.record = r.missIndex & 0xFFFF;
         break;
       }
+      case Op::RecordHit: {
+        const uint32_t slot = rayAt(sp, s.ray);
+        if (ext()) {  // the trace of that ray, then set-index (EXT has no record-hit)
+          trace(o, rayOf(slot));
+          if (s.value) {
+            o.record ^= s.value;
+            o.indexSet = true;
+          }
+          break;
+        }
+        const FuzzHitInput& in = p.hits[size_t(lane) * p.raysPerLane + slot];
+        if (!in.valid) {
+          o = Object{};
+          break;
+        }
+        // The hit the trace of that ray makes, recorded with its values: t-max the given t, exactly; the record
+        // offset and stride or the index given; no flags (NV record-hit takes none).
+        trace(o, rayOf(slot));
+        o.traced = false;
+        o.ray.flags = 0;
+        o.ray.tMax = in.t;
+        o.hit.t = in.t;
+        o.tol.t = 0;
+        for (uint32_t k = 0; k < o.hit.attributeCount; ++k) {
+          o.hit.attributes[k] = in.attributes[k];
+          o.tol.attributes[k] = 0;
+        }
+        o.record = in.sbtRecordIndex;
+        o.indexSet = s.value != 0;
+        break;
+      }
       case Op::SetIndex:
         if (ext() && o.kind != Kind::Empty) {
           o.record ^= s.value;

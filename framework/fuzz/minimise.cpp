@@ -8,8 +8,6 @@ namespace ser::fuzz {
 
 namespace {
 
-bool traceLike(Op op) { return op == Op::Trace || op == Op::RecordMiss || op == Op::TraceReorderExecute; }
-
 uint32_t wordsOf(const Stmt& s) {
   switch (s.op) {
     case Op::Trace: return 1;
@@ -34,7 +32,7 @@ struct Renumberer {
 
   void assign(std::vector<Stmt>& body, uint32_t& rays, uint32_t& words) {
     for (Stmt& s : body) {
-      if (traceLike(s.op)) s.ray = rays++;
+      if (usesRay(s.op)) s.ray = rays++;
       if (const uint32_t w = wordsOf(s)) {
         s.word = words;
         words += w;
@@ -58,13 +56,16 @@ struct Renumberer {
     for (size_t i = 0; i < before.size(); ++i) {
       const Stmt& o = before[i];
       const Stmt& n = after[i];
-      if (traceLike(o.op)) {
+      if (usesRay(o.op)) {
         const uint32_t iterations = sp.newLoop ? sp.newLoop->count : 1;
         for (uint32_t it = 0; it < iterations; ++it) {
           const uint32_t from = sp.oldLoop ? sp.oldLoop->ray + o.ray + it * sp.oldLoop->bodyRays : o.ray;
           const uint32_t to = sp.newLoop ? sp.newLoop->ray + n.ray + it * sp.newLoop->bodyRays : n.ray;
-          for (uint32_t lane = 0; lane < kFuzzLanes; ++lane)
-            out.rays[size_t(lane) * std::max(out.raysPerLane, 1u) + to] = old.rays[size_t(lane) * std::max(old.raysPerLane, 1u) + from];
+          for (uint32_t lane = 0; lane < kFuzzLanes; ++lane) {
+            const size_t a = size_t(lane) * std::max(out.raysPerLane, 1u) + to, b = size_t(lane) * std::max(old.raysPerLane, 1u) + from;
+            out.rays[a] = old.rays[b];
+            out.hits[a] = old.hits[b];
+          }
         }
       }
       if (o.op == Op::If) {
@@ -128,6 +129,7 @@ Program renumber(const Program& p) {
   r.assign(out.body, out.raysPerLane, out.wordsPerLane);
   out.wordsPerLane = std::max(out.wordsPerLane, 1u);
   out.rays.assign(size_t(kFuzzLanes) * std::max(out.raysPerLane, 1u), Ray{});
+  out.hits.assign(out.rays.size(), FuzzHitInput{});
   r.copy(p.body, out.body, {});
   return out;
 }

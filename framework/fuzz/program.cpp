@@ -51,7 +51,9 @@ struct Generator {
   uint32_t sites;
 
   static uint32_t sitesOf(Op op) {
-    return op == Op::Trace || op == Op::Execute || op == Op::ReorderExecute ? 1 : op == Op::TraceReorderExecute ? 2 : 0;
+    return op == Op::Trace || op == Op::Execute || op == Op::ReorderExecute || op == Op::RecordHit ? 1
+           : op == Op::TraceReorderExecute                                                      ? 2
+                                                                                                : 0;
   }
 
   uint32_t hintBits() {
@@ -82,7 +84,7 @@ struct Generator {
     static constexpr std::pair<Op, uint32_t> weights[] = {
         {Op::RecordEmpty, 4}, {Op::Trace, 18}, {Op::RecordMiss, 7}, {Op::SetIndex, 6}, {Op::Get, 26},
         {Op::Reorder, 8}, {Op::Execute, 13}, {Op::ReorderExecute, 5}, {Op::TraceReorderExecute, 6},
-        {Op::SetPayload, 3}, {Op::If, 7}, {Op::Loop, 4}};
+        {Op::SetPayload, 3}, {Op::If, 7}, {Op::Loop, 4}, {Op::RecordHit, 6}};
     uint32_t total = 0;
     for (const auto& w : weights) total += w.second;
     Op op = Op::Get;
@@ -110,6 +112,11 @@ struct Generator {
         s.args.missIndex &= 0xFFFF;  // see generate()
         break;
       case Op::SetIndex: s.value = 1 + rng.below(3); break;
+      case Op::RecordHit:
+        traceArgs(s, rays);
+        s.literal = 0;  // record-hit is given the lane's values (EXT traces the same ray)
+        s.value = rng.percent(50) ? 0 : 1 + rng.below(3);  // with an index: another record of the hit's kind
+        break;
       case Op::Get:
         s.getter = static_cast<Getter>(rng.below(kGetterCount));
         s.word = words;
@@ -160,13 +167,11 @@ struct Generator {
   }
 };
 
-bool traceLike(Op op) { return op == Op::Trace || op == Op::RecordMiss || op == Op::TraceReorderExecute; }
-
 // Calls f(statement, absolute ray slot) for every ray slot a trace-like statement uses, loops unrolled.
 void forEachRay(const std::vector<Stmt>& body, uint32_t base, uint32_t stride, uint32_t iterations,
                 const std::function<void(const Stmt&, uint32_t)>& f) {
   for (const Stmt& s : body) {
-    if (traceLike(s.op))
+    if (usesRay(s.op))
       for (uint32_t i = 0; i < iterations; ++i) f(s, base + s.ray + i * stride);
     if (s.op == Op::If) {
       forEachRay(s.body, base, stride, iterations, f);
@@ -215,6 +220,7 @@ Program generate(uint64_t seed) {
   p.traceInit = {static_cast<uint32_t>(rng.next()), static_cast<uint32_t>(rng.next())};
   // Every lane's rays: determinate for the traces, anything valid for a recorded miss (nothing is traced).
   p.rays.assign(size_t(kFuzzLanes) * std::max(p.raysPerLane, 1u), Ray{});
+  p.hits.assign(p.rays.size(), FuzzHitInput{});
   forEachRay(p.body, 0, 0, 1, [&](const Stmt& s, uint32_t slot) {
     for (uint32_t lane = 0; lane < kFuzzLanes; ++lane) {
       std::optional<Ray> r = pickRay(rng, s.literal, s.args, s.op != Op::RecordMiss, p.skipsPrimitives);
@@ -228,7 +234,27 @@ Program generate(uint64_t seed) {
       // Only the trace's Miss Index is masked to 16 bits by the texts (SPV OpHitObjectTraceRayEXT); record-miss
       // encodes the index it is given, so it gets a miss record's.
       if (s.op == Op::RecordMiss) r->missIndex &= 0xFFFF;
-      p.rays[size_t(lane) * p.raysPerLane + slot] = *r;
+      // Record-hit wants a ray that hits: a few more draws for one (a lane left without records an empty object).
+      HitRecord h;
+      if (s.op == Op::RecordHit) h = referenceOutcome(*r);
+      for (int k = 0; s.op == Op::RecordHit && !h.hit && k < 8; ++k)
+        if (std::optional<Ray> again = pickRay(rng, s.literal, s.args, true, p.skipsPrimitives)) {
+          r = again;
+          h = referenceOutcome(*r);
+        }
+      const size_t at = size_t(lane) * p.raysPerLane + slot;
+      p.rays[at] = *r;
+      if (s.op == Op::RecordHit && h.hit) {
+        FuzzHitInput& in = p.hits[at];
+        in.instanceId = static_cast<int32_t>(h.instanceIndex);
+        in.primitiveId = static_cast<int32_t>(h.primitiveIndex);
+        in.geometryIndex = static_cast<int32_t>(h.geometryIndex);
+        in.hitKind = h.hitKind;
+        in.t = static_cast<float>(h.t);
+        for (uint32_t k = 0; k < 3; ++k) in.attributes[k] = k < h.attributeCount ? static_cast<float>(h.attributes[k]) : 0.0f;
+        in.sbtRecordIndex = h.sbtRecordIndex ^ s.value;
+        in.valid = 1;
+      }
     }
   });
   return p;
@@ -422,6 +448,32 @@ struct Emitter {
         }
         line(in, "}");
         dumpPayload(in, sp, s);
+        break;
+      case Op::RecordHit:
+        line(in, "{");
+        line(in + 1, "const RayInput r = rays[" + ray(sp, s.ray) + "];");
+        if (ext) {
+          // EXT has no record-hit: the trace that makes that hit, then the index as NV's WithIndex names it.
+          line(in + 1, "hoTraceRay(" + o + ", tlas, r.flags, r.cullMask, r.sbtOffset, r.sbtStride, r.missIndex, r.origin, "
+                       "r.tMin, r.direction, r.tMax, 2);");
+          if (s.value) line(in + 1, "if (!hoIsEmpty(" + o + ")) hoSetSbtRecordIndex(" + o + ", hoGetSbtRecordIndex(" + o + ") ^ " + hex(s.value) + ");");
+        } else {
+          line(in + 1, "const FuzzHitInput hi = hitInputs[" + ray(sp, s.ray) + "];");
+          const std::string head = "(" + o + ", tlas, hi.instanceId, hi.primitiveId, hi.geometryIndex, hi.hitKind, ";
+          const std::string index = s.value ? "hi.sbtRecordIndex, " : "r.sbtOffset & 0xFu, r.sbtStride & 0xFu, ";
+          const std::string call = s.value ? "hoRecordHitWithIndex" : "hoRecordHit";
+          const std::string tail = "r.origin, r.tMin, r.direction, hi.t, ";
+          line(in + 1, "if (hi.valid == 0u) {");
+          line(in + 2, "hoRecordEmpty(" + o + ");");
+          line(in + 1, "} else if (isTriangleKind(hi.hitKind)) {");
+          line(in + 2, "triangleAttributes = hi.attributes.xy;");
+          line(in + 2, call + head + index + tail + "0);");
+          line(in + 1, "} else {");
+          line(in + 2, "sphereAttributes = hi.attributes;");
+          line(in + 2, call + head + index + tail + "1);");
+          line(in + 1, "}");
+        }
+        line(in, "}");
         break;
       case Op::SetPayload:
         line(in, (s.payload == 2 ? std::string("pt.x") : "p" + loc + ".w[0]") + " = " + hex(s.value) + ";");

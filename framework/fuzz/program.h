@@ -11,6 +11,7 @@
 
 #include "framework/core/case_params.h"
 #include "framework/scene/scene.h"
+#include "shaders/fuzz.h"
 
 namespace ser::fuzz {
 
@@ -41,7 +42,12 @@ enum class Op {
   SetPayload,           // a payload's word 0 set to a constant
   If,
   Loop,
+  RecordHit,  // NV hitObjectRecordHitNV (value 0) or ...WithIndexNV (index ^ value); EXT: trace, and set-index
 };
+// Statements that read a ray slot of the lane.
+inline bool usesRay(Op op) {
+  return op == Op::Trace || op == Op::RecordMiss || op == Op::TraceReorderExecute || op == Op::RecordHit;
+}
 
 enum class Getter {
   IsHit, IsMiss, IsEmpty, RayTMin, RayTMax, RayFlags, WorldOrigin, WorldDirection, ObjectOrigin, ObjectDirection,
@@ -89,6 +95,7 @@ struct Program {
   uint32_t raysPerLane = 0, wordsPerLane = 0;
   std::vector<Stmt> body;
   std::vector<Ray> rays;  // kFuzzLanes * raysPerLane, lane-major
+  std::vector<FuzzHitInput> hits;  // rays' twins: what record-hit is given (valid only at its slots)
   std::vector<uint32_t> control;
   std::array<std::array<uint32_t, 21>, 2> payloadInit{};  // p0, p1
   std::array<uint32_t, 2> traceInit{};                     // pt

@@ -95,7 +95,7 @@ struct Reader {
       }
       const auto m = fields(l, "stmt");
       Stmt s;
-      s.op = static_cast<Op>(get(m, "op", uint32_t(Op::Loop)));
+      s.op = static_cast<Op>(get(m, "op", uint32_t(Op::RecordHit)));
       s.object = get(m, "object", 2);
       s.payload = get(m, "payload", 2);
       s.getter = static_cast<Getter>(get(m, "getter", kGetterCount - 1));
@@ -159,6 +159,13 @@ std::string writeProgram(const Program& p) {
         << f(r.direction.x) << " " << f(r.direction.y) << " " << f(r.direction.z) << " " << f(r.tMax) << " " << r.flags << " "
         << r.cullMask << " " << r.sbtOffset << " " << r.sbtStride << " " << r.missIndex << "\n";
   }
+  for (size_t i = 0; i < p.hits.size(); ++i) {
+    const FuzzHitInput& h = p.hits[i];
+    if (!h.valid) continue;
+    out << "hit " << i << " " << uint32_t(h.instanceId) << " " << uint32_t(h.primitiveId) << " " << uint32_t(h.geometryIndex) << " "
+        << h.hitKind << " " << f(h.t) << " " << f(h.attributes.x) << " " << f(h.attributes.y) << " " << f(h.attributes.z) << " "
+        << h.sbtRecordIndex << "\n";
+  }
   return out.str();
 }
 
@@ -217,6 +224,25 @@ Program readProgram(std::string_view text) {
     ray.sbtOffset = v[11];
     ray.sbtStride = v[12];
     ray.missIndex = v[13];
+  }
+  p.hits.assign(rays, FuzzHitInput{});
+  for (; rd.at < rd.lines.size() && rd.line().rfind("hit ", 0) == 0; ++rd.at) {
+    std::istringstream r(rd.line());
+    std::string w;
+    r >> w;
+    std::vector<uint32_t> v;
+    while (r >> w) v.push_back(static_cast<uint32_t>(rd.number(w, UINT32_MAX)));
+    if (v.size() != 10 || v[0] >= rays) rd.fail("a hit: a ray index below " + std::to_string(rays) + " and 9 values expected");
+    FuzzHitInput& h = p.hits[v[0]];
+    const auto fl = [&](size_t k) { return std::bit_cast<float>(v[k]); };
+    h.instanceId = static_cast<int32_t>(v[1]);
+    h.primitiveId = static_cast<int32_t>(v[2]);
+    h.geometryIndex = static_cast<int32_t>(v[3]);
+    h.hitKind = v[4];
+    h.t = fl(5);
+    h.attributes = {fl(6), fl(7), fl(8)};
+    h.sbtRecordIndex = v[9];
+    h.valid = 1;
   }
   if (rd.at < rd.lines.size() && !rd.line().empty()) rd.fail("unexpected text after the rays");
   return p;

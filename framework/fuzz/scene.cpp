@@ -23,6 +23,12 @@ const Scene& fuzzScene() {
       s.instances[i].mask = masks[i];
       s.instances[i].sbtOffset = offsets[i];
     }
+    // The quad, placed by a rotation, a scale and a move (the library has it untransformed), with a custom index
+    // unlike its instance id and geometry index: a driver that reads a world-space value for an object-space one, or
+    // one index for another, then gives another word (ser-mutate's builtin.* survived on the library's quad).
+    s.instances[1].transform = Transform::rotation({0, 0, 1}, 30).then(Transform::scale({1.25f, 0.8f, 1.5f}))
+                                   .then(Transform::translation({0.5f, -0.25f, 0.5f}));
+    s.instances[1].customIndex = 5;
     s.hitGroups.clear();
     for (uint32_t k = 0; k < 16; ++k)
       s.hitGroups.push_back({k % 2 ? AnyHit::Accept : AnyHit::None,

@@ -40,8 +40,16 @@ bool samePrograms(const Program& a, const Program& b) {
       a.objects != b.objects || a.control != b.control || a.payloadInit != b.payloadInit || a.traceInit != b.traceInit ||
       a.seed != b.seed || a.skipsPrimitives != b.skipsPrimitives)
     return false;
+  if (a.hits.size() != b.hits.size()) return false;
   for (size_t i = 0; i < a.rays.size(); ++i)
     if (!sameRay(a.rays[i], b.rays[i])) return false;
+  for (size_t i = 0; i < a.hits.size(); ++i) {
+    const FuzzHitInput &x = a.hits[i], &y = b.hits[i];
+    if (x.valid != y.valid || (x.valid && (x.instanceId != y.instanceId || x.primitiveId != y.primitiveId ||
+                                           x.geometryIndex != y.geometryIndex || x.hitKind != y.hitKind || x.t != y.t ||
+                                           x.attributes != y.attributes || x.sbtRecordIndex != y.sbtRecordIndex)))
+      return false;
+  }
   return sameStmts(a.body, b.body);
 }
 
@@ -58,7 +66,7 @@ std::vector<std::vector<Ray>> raysRead(const Program& p) {
   const std::vector<uint32_t> code = encode(p, Dialect::Ext);
   for (uint32_t lane = 0; lane < kFuzzLanes; ++lane) {
     const auto at = [&](uint32_t slot) { return p.rays[size_t(lane) * std::max(p.raysPerLane, 1u) + slot]; };
-    for (const Step& s : walkEncoded(code, p.control, lane, [&](uint32_t slot) { return referenceOutcome(at(slot)).hit; }))
+    for (const Step& s : walkEncoded(code, Dialect::Ext, p.control, lane, [&](uint32_t slot) { return referenceOutcome(at(slot)).hit; }))
       if (s.ray != 0xFFFFFFFFu) out[lane].push_back(at(s.ray));
   }
   return out;

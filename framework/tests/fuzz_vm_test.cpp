@@ -63,6 +63,10 @@ struct TreeWalk {
         }
         break;
       case Op::SetPayload: steps.push_back({kVmSetPayload, o, kVmNoWord, kVmNoWord}); break;
+      case Op::RecordHit:
+        kind[o] = hits(ray) ? 1 : ext ? 2 : 0;
+        steps.push_back({kVmRecordHit, o, ray, kVmNoWord});
+        break;
       case Op::If: {
         const bool taken = s.cond == Cond::Control  ? p.control[s.condA] != 0
                            : s.cond == Cond::LaneMod ? lane % s.condA == s.condB
@@ -94,7 +98,7 @@ TEST(FuzzVm, EncodedProgramsRunTheCompiledBodysStatements) {
       for (uint32_t lane = 0; lane < kFuzzLanes; ++lane) {
         TreeWalk tree{p, d, lane, {}};
         tree.block({}, p.body);
-        const std::vector<Step> vm = walkEncoded(code, p.control, lane, [&](uint32_t slot) { return tree.hits(slot); });
+        const std::vector<Step> vm = walkEncoded(code, d, p.control, lane, [&](uint32_t slot) { return tree.hits(slot); });
         ASSERT_EQ(vm, tree.steps) << "seed " << seed << " lane " << lane;
         steps += vm.size();
       }
@@ -110,7 +114,7 @@ TEST(FuzzVm, EachStatementWritesItsOwnWordsInsideTheLanes) {
     for (uint32_t lane = 0; lane < kFuzzLanes; lane += 7) {
       std::vector<int> written(p.wordsPerLane, 0);
       const auto hits = [&](uint32_t slot) { return referenceOutcome(p.rays[size_t(lane) * p.raysPerLane + slot]).hit; };
-      for (const Step& s : walkEncoded(code, p.control, lane, hits)) {
+      for (const Step& s : walkEncoded(code, Dialect::Ext, p.control, lane, hits)) {
         if (s.ray != kVmNoWord) {
           EXPECT_LT(s.ray, std::max(p.raysPerLane, 1u)) << seed;
         }
@@ -129,10 +133,10 @@ TEST(FuzzVm, MalformedCodeIsRefusedNotRunForever) {
   std::vector<uint32_t> loop(2 * kFuzzVmWords, 0);
   loop[kVmOp] = kVmJump;  // jumps to itself
   loop[kVmRay] = 0;
-  EXPECT_THROW(walkEncoded(loop, {}, 0, [](uint32_t) { return false; }), std::logic_error);
+  EXPECT_THROW(walkEncoded(loop, Dialect::Ext, {}, 0, [](uint32_t) { return false; }), std::logic_error);
   std::vector<uint32_t> unknown(kFuzzVmWords, 0);
   unknown[kVmOp] = 99;
-  EXPECT_THROW(walkEncoded(unknown, {}, 0, [](uint32_t) { return false; }), std::logic_error);
+  EXPECT_THROW(walkEncoded(unknown, Dialect::Ext, {}, 0, [](uint32_t) { return false; }), std::logic_error);
 }
 
 }  // namespace
