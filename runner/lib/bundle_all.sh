@@ -6,8 +6,10 @@
 # mode on the smoke tier. A step stopped by its cap still writes what it has: ser-suite handles SIGTERM by
 # writing the results of the cases that ended, ser-mutate by printing and writing the scores of the mutants
 # that ran (the one running is given 30 s to end before SIGKILL).
-# Caps: ALL_STARTUP (15), ALL_SUITE (120), ALL_BENCH (60), ALL_MUTATE (330), ALL_ISOLATE (45); 0 skips a step.
-# Together they fit a 10-minute device call (the full suite took 31 s on the H100).
+# Caps: ALL_STARTUP (15), ALL_SUITE (120), ALL_FUZZ (90), ALL_BENCH (60), ALL_MUTATE (330), ALL_ISOLATE (45); 0
+# skips a step. Together they fit a 10-minute device call (the full suite took 31 s on the H100).
+# ALL_FUZZ_SEEDS (1:20000): the generated programs interpreted natively (fuzz: NV where the driver has only NV) and
+# through the emulation layer (fuzz_layer), each failing one minimised into OUTDIR/minimised.
 # ALL_MUTATE_JOBS (12): the mutation run's worker processes.
 # ALL_TIER (full) and ALL_MUTATE_TIER (full) pick the tiers, ALL_FILTER (*) narrows the suite.
 # Exit status: 1 when a step failed (its exit status, or its cap stopped it: listed at the end), 2 when OUTDIR
@@ -22,6 +24,11 @@ open_outdir "${1:?usage: all OUTDIR}"
 step startup "${ALL_STARTUP:-15}" "$here/run" --filter 'core.smoke.*' --validation=on
 step suite "${ALL_SUITE:-120}" "$here/run" --tier "${ALL_TIER:-full}" --filter "${ALL_FILTER:-*}" --validation=on \
   --measure --json "$out/suite.json"
+fuzz_cap=${ALL_FUZZ:-90}
+step fuzz "$fuzz_cap" "$here/run" --fuzz "${ALL_FUZZ_SEEDS:-1:20000}" --filter 'ser.*.fuzz_vm.*' --validation=on \
+  --fuzz-minimise "$out/minimised" --json "$out/fuzz.json"
+step fuzz_layer "$fuzz_cap" "$here/run" --fuzz "${ALL_FUZZ_SEEDS:-1:20000}" --filter 'ser.*.fuzz_vm.*' --validation=on \
+  --ser-emulation=on --fuzz-minimise "$out/minimised-layer" --json "$out/fuzz-layer.json"
 step bench "${ALL_BENCH:-60}" "$here/bench" --json "$out/bench.json"
 # The NV mutants, in ser-mutate's random order, by ALL_MUTATE_JOBS workers: none starts in the last 60 s of
 # the cap, so the run ends by itself with a uniform sample of what fitted.

@@ -24,7 +24,7 @@ SH
 printf '#!/bin/sh\necho mutate "$@"; sleep "${MUTATE_SLEEP:-0}"\n' > "$b/mutate"
 chmod +x "$b"/*
 small() {  # the steps on a few cases, quickly
-  env ALL_TIER=smoke ALL_FILTER='core.smoke.*' ALL_ISOLATE=0 ALL_STARTUP=60 ALL_SUITE=60 ALL_MUTATE=10 \
+  env ALL_TIER=smoke ALL_FILTER='core.smoke.*' ALL_ISOLATE=0 ALL_STARTUP=60 ALL_SUITE=60 ALL_MUTATE=10 ALL_FUZZ_SEEDS=1:20 \
     DIFF_TIER=smoke DIFF_FILTER='core.smoke.*' DIFF_SUITE=60 DIFF_BENCH=10 "$@"
 }
 
