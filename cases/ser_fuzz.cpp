@@ -35,6 +35,8 @@ constexpr uint64_t kFuzzCiFirst = 1, kFuzzCiSeeds = 5;
 constexpr uint64_t kFuzzVmCiSeeds = 2000, kFuzzVmBatch = 1000;
 // Failing programs of one batch that are minimised (each takes a few dozen dispatches of its candidates).
 constexpr uint64_t kMinimisedPerBatch = 3;
+// Seeds a batch's message lists (all of them, up to this many).
+constexpr uint64_t kListedSeeds = 1000;
 
 void fuzzShaders(RayProgram& r) {
   r.miss = {{VK_SHADER_STAGE_MISS_BIT_KHR, "fuzz.rmiss", {}}};
@@ -182,7 +184,7 @@ Result runFuzzVm(Session& session, uint64_t first, uint64_t count, Dialect d) {
   const char* minimiseDir = std::getenv("SER_FUZZ_MINIMISE");
   auto sources = std::make_shared<SourceTally>();
   Status worst = Status::Pass;
-  std::string failures;
+  std::string failures, seeds;
   uint64_t notPassing = 0, checks = 0;
   for (size_t i = 0; i < programs.size(); ++i) {
     const Result& r = results[i];
@@ -192,8 +194,9 @@ Result runFuzzVm(Session& session, uint64_t first, uint64_t count, Dialect d) {
     }
     if (r.status == Status::Pass) continue;
     if (rank(r.status) > rank(worst)) worst = r.status;
-    if (++notPassing > 3) continue;
     const uint64_t seed = programs[i].seed;
+    if (notPassing < kListedSeeds) seeds += " " + std::to_string(seed);
+    if (++notPassing > 3) continue;
     failures += "; seed " + std::to_string(seed) + " " + std::string(statusName(r.status)) + " (replay: runner/run --fuzz " +
                 std::to_string(seed) + " --filter 'ser." + dialectName(d) + ".fuzz*')";
     if (minimiseDir && *minimiseDir && notPassing <= kMinimisedPerBatch)
@@ -203,6 +206,9 @@ Result runFuzzVm(Session& session, uint64_t first, uint64_t count, Dialect d) {
   Result r{worst, std::to_string(count) + " interpreted programs (seeds " + std::to_string(first) + ".." +
                       std::to_string(first + count - 1) + "), " + std::to_string(checks) + " checks: " +
                       (notPassing ? std::to_string(notPassing) + " did not pass" + failures : std::string("all pass"))};
+  // Every seed that did not pass, last, so that runner/compare-runs can set two runs' apart (its three-way report).
+  if (notPassing)
+    r.message += "\nnot passing: seeds" + seeds + (notPassing > kListedSeeds ? " and " + std::to_string(notPassing - kListedSeeds) + " more" : "");
   r.errors = stats;
   r.sources = sources;
   return r;

@@ -29,6 +29,19 @@ expect "an incomplete run: exit 1, said so" 1 "^$tmp/cut.json is incomplete" "$c
 expect "--filter GLOB (two arguments)" 0 "^1 cases in both runs .*; 0 differ$" "$cmp" "$tmp/a.json" "$tmp/diff.json" --filter 'core.*'
 expect "--filter=GLOB" 1 "^1 cases in both runs" "$cmp" "$tmp/a.json" "$tmp/diff.json" --filter='ser.nv.x.b'
 expect "--filter GLOB before the files" 0 "^1 cases in both runs" "$cmp" --filter 'ser.nv.x.a' "$tmp/a.json" "$tmp/fewer.json"
+# The three-way report of generated programs: seeds failing natively only, through the layer only, in both.
+fuzz() {  # fuzz FILE STATUS "SEEDS": one interpreted batch whose message lists SEEDS as not passing
+  printf '{"device": {}, "cases": [{"name": "ser.nv.fuzz_vm.seed_1.programs_1000", "status": "%s", "message": "1000 interpreted programs%s", "seconds": 0}], "summary": {"complete": true}}\n' \
+    "$2" "${3:+\\nnot passing: seeds $3}" > "$1"
+}
+fuzz "$tmp/native.json" Fail "3 17 40"
+fuzz "$tmp/layer.json" Fail "17 99"
+fuzz "$tmp/clean.json" Pass ""
+expect "generated programs: the seeds of each side and both" 0 "2 fail only in $tmp/native.json, 1 only in $tmp/layer.json, 1 in both" \
+  "$cmp" "$tmp/native.json" "$tmp/layer.json"
+expect "generated programs: the seeds named" 0 "2 programs fail only in $tmp/native.json: 3 40$" "$cmp" "$tmp/native.json" "$tmp/layer.json"
+expect "generated programs against a clean run: exit 1, every seed named" 1 "3 programs fail only in $tmp/native.json: 3 17 40$" \
+  "$cmp" "$tmp/native.json" "$tmp/clean.json"
 expect "two empty runs: nothing compared, exit 1" 1 "no case to compare" "$cmp" "$tmp/a.json" "$tmp/other.json" --filter 'none*'
 
 # --- input errors: exit 2, a message, no traceback -------------------------------------------------------
