@@ -7,7 +7,9 @@
 // maxRayDispatchInvocationCount and trace-rays bounds allow (within 65536 of the maximum), checked by a sum and a
 // count per row (y, z) computed on the CPU, so the buffer stays small; full tier only.
 // ser.<d>.launch_shape.11520.indirect_xyz: a 96x40x3 launch through vkCmdTraceRaysIndirectKHR (needs
-// rayTracingPipelineTraceRaysIndirect), whose size only the device reads.
+// rayTracingPipelineTraceRaysIndirect), whose size only the device reads; indirect2_xyz the same through
+// vkCmdTraceRaysIndirect2KHR (needs rayTracingPipelineTraceRaysIndirect2 of VK_KHR_ray_tracing_maintenance1),
+// whose shader binding table regions (the executes' hit and miss records) are device memory too.
 #include "framework/compare/expectations.h"
 #include "framework/core/case.h"
 #include "framework/core/session.h"
@@ -23,18 +25,21 @@ struct Shape {
   bool hitObjectHint;
   bool max = false;
 };
-// indirect_xyz: through vkCmdTraceRaysIndirectKHR (the launch size on the device), a 3D launch.
+// indirect_xyz: through vkCmdTraceRaysIndirectKHR (the launch size on the device), a 3D launch; indirect2_xyz:
+// through vkCmdTraceRaysIndirect2KHR (the size and the SBT regions on the device).
 constexpr Shape kShapes[] = {
     {"wide_x", {15210, 23, 1}, false},
     {"tall_y", {44, 15181, 1}, true},
     {"deep_z", {44, 1, 17233}, true},
     {"xyz", {256, 256, 0}, true, true},
-    {"indirect_xyz", {96, 40, 3, true}, true},
+    {"indirect_xyz", {96, 40, 3, TraceCommand::Indirect}, true},
+    {"indirect2_xyz", {96, 40, 3, TraceCommand::Indirect2}, true},
 };
 
 FeatureSet shapeFeatures(Dialect d, const Shape& shape) {
   FeatureSet f{Feature::RayTracingPipeline, dialectFeature(d)};
-  if (shape.launch.indirect) f.add(Feature::TraceRaysIndirect);
+  if (shape.launch.command == TraceCommand::Indirect) f.add(Feature::TraceRaysIndirect);
+  if (shape.launch.command == TraceCommand::Indirect2) f.add(Feature::TraceRaysIndirect2);
   return f;
 }
 

@@ -21,6 +21,26 @@ std::string hex(uint64_t v) {
   return b;
 }
 
+// The Indirect2 command of a launch: the SBT's regions as vkCmdTraceRaysKHR gets them, and the size.
+VkTraceRaysIndirectCommand2KHR indirectCommand2(const Sbt& sbt, uint32_t width, uint32_t height, uint32_t depth) {
+  VkTraceRaysIndirectCommand2KHR c{};
+  c.raygenShaderRecordAddress = sbt.raygen().deviceAddress;
+  c.raygenShaderRecordSize = sbt.raygen().size;
+  c.missShaderBindingTableAddress = sbt.miss().deviceAddress;
+  c.missShaderBindingTableSize = sbt.miss().size;
+  c.missShaderBindingTableStride = sbt.miss().stride;
+  c.hitShaderBindingTableAddress = sbt.hit().deviceAddress;
+  c.hitShaderBindingTableSize = sbt.hit().size;
+  c.hitShaderBindingTableStride = sbt.hit().stride;
+  c.callableShaderBindingTableAddress = sbt.callable().deviceAddress;
+  c.callableShaderBindingTableSize = sbt.callable().size;
+  c.callableShaderBindingTableStride = sbt.callable().stride;
+  c.width = width;
+  c.height = height;
+  c.depth = depth;
+  return c;
+}
+
 std::string recordKey(const SbtRecord& r) {
   return std::to_string(r.group) + ":" + hex(XXH64(r.data.data(), r.data.size(), 0)) + "/" + std::to_string(r.data.size());
 }
@@ -38,7 +58,8 @@ Bindings bindingsOf(const RayDispatch& d, VkAccelerationStructureKHR tlas, GetBu
 
 std::string RayDispatch::key() const {
   std::string k = program.key() + "|launch " + std::to_string(launch.width) + "x" + std::to_string(launch.height) + "x" +
-                  std::to_string(launch.depth) + (launch.indirect ? " indirect" : "");
+                  std::to_string(launch.depth) +
+                  (launch.command == TraceCommand::Indirect ? " indirect" : launch.command == TraceCommand::Indirect2 ? " indirect2" : "");
   if (scene) k += "|accel " + hex(accelDigest(*scene));
   for (const BufferSpec& b : buffers)
     k += "|buffer " + std::to_string(b.binding) + ":" + std::to_string(b.size) + ":" +
@@ -95,10 +116,14 @@ PreparedDispatch::PreparedDispatch(Device& device, const RayDispatch& d, VkAccel
   set_ = std::make_unique<DescriptorSet>(device, std::move(layout),
                                          bindingsOf(d, tlas, [&](size_t k) -> const Buffer& { return buffers_[k].second; }));
   sbt_ = std::make_unique<Sbt>(device, pipeline, d.sbt);
-  if (launch_.indirect) {
+  if (launch_.command == TraceCommand::Indirect) {
     const VkTraceRaysIndirectCommandKHR size{launch_.width, launch_.height, launch_.depth};
     indirect_ = std::make_unique<Buffer>(device, sizeof size, VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT);
     indirect_->write(&size, sizeof size);
+  } else if (launch_.command == TraceCommand::Indirect2) {
+    const VkTraceRaysIndirectCommand2KHR c = indirectCommand2(*sbt_, launch_.width, launch_.height, launch_.depth);
+    indirect_ = std::make_unique<Buffer>(device, sizeof c, VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT);
+    indirect_->write(&c, sizeof c);
   }
 }
 
@@ -107,10 +132,12 @@ PreparedDispatch::~PreparedDispatch() = default;
 void PreparedDispatch::record(VkCommandBuffer cmd, Launch launch) const {
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, pipeline_.handle());
   set_->bind(cmd);
-  if (launch.indirect) {
-    if (!indirect_ || launch.width != launch_.width || launch.height != launch_.height || launch.depth != launch_.depth)
-      throw std::logic_error("an indirect launch records the size the dispatch was prepared with");
-    vkCmdTraceRaysIndirectKHR(cmd, &sbt_->raygen(), &sbt_->miss(), &sbt_->hit(), &sbt_->callable(), indirect_->address());
+  if (launch.indirect()) {
+    if (!indirect_ || launch.command != launch_.command || launch.width != launch_.width ||
+        launch.height != launch_.height || launch.depth != launch_.depth)
+      throw std::logic_error("an indirect launch records the command and size the dispatch was prepared with");
+    if (launch.command == TraceCommand::Indirect2) vkCmdTraceRaysIndirect2KHR(cmd, indirect_->address());
+    else vkCmdTraceRaysIndirectKHR(cmd, &sbt_->raygen(), &sbt_->miss(), &sbt_->hit(), &sbt_->callable(), indirect_->address());
     return;
   }
   traceRays(cmd, *sbt_, launch.width, launch.height, launch.depth);

@@ -50,10 +50,15 @@ struct BufferSpec {
   }
 };
 
+// How a dispatch is traced: vkCmdTraceRaysKHR; vkCmdTraceRaysIndirectKHR, the size read from a buffer (needs
+// Feature::TraceRaysIndirect); vkCmdTraceRaysIndirect2KHR, the size and the shader binding table regions read from a
+// VkTraceRaysIndirectCommand2KHR (needs Feature::TraceRaysIndirect2).
+enum class TraceCommand { Direct, Indirect, Indirect2 };
+
 struct Launch {
   uint32_t width = 1, height = 1, depth = 1;
-  // Through vkCmdTraceRaysIndirectKHR, the size read from a buffer (needs Feature::TraceRaysIndirect).
-  bool indirect = false;
+  TraceCommand command = TraceCommand::Direct;
+  bool indirect() const { return command != TraceCommand::Direct; }
 };
 
 struct RayDispatch {
@@ -112,7 +117,7 @@ class PreparedDispatch {
   std::unique_ptr<DescriptorSet> set_;
   std::unique_ptr<Sbt> sbt_;
   Launch launch_;
-  std::unique_ptr<Buffer> indirect_;  // VkTraceRaysIndirectCommandKHR of launch_, when indirect
+  std::unique_ptr<Buffer> indirect_;  // VkTraceRaysIndirectCommand(2)KHR of launch_, when indirect
 };
 
 // A built program: the descriptor layout of the dispatch's bindings and the pipeline on it.

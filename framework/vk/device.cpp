@@ -104,6 +104,8 @@ Device::Device(const DeviceInfo& info, FeatureSet features) : info_(info), featu
       VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_POSITION_FETCH_FEATURES_KHR};
   VkPhysicalDeviceRayTracingMotionBlurFeaturesNV mb{
       VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_MOTION_BLUR_FEATURES_NV};
+  VkPhysicalDeviceRayTracingMaintenance1FeaturesKHR m1{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_MAINTENANCE_1_FEATURES_KHR};
   void** tail = &f2.pNext;
   auto link = [&](auto& s) { *tail = &s; tail = &s.pNext; };
   link(v12);
@@ -114,7 +116,8 @@ Device::Device(const DeviceInfo& info, FeatureSet features) : info_(info), featu
   const bool anyAs = features.has(Feature::RayTracingPipeline) || features.has(Feature::RayQuery) ||
                      features.has(Feature::SerExt) || features.has(Feature::SerNv) ||
                      features.has(Feature::PositionFetch) || features.has(Feature::MotionBlur) ||
-                     features.has(Feature::PrimitiveCulling) || features.has(Feature::TraceRaysIndirect);
+                     features.has(Feature::PrimitiveCulling) || features.has(Feature::TraceRaysIndirect) ||
+                     features.has(Feature::TraceRaysIndirect2);
   if (anyAs) {
     v12.bufferDeviceAddress = VK_TRUE;
     as.accelerationStructure = VK_TRUE;
@@ -122,7 +125,7 @@ Device::Device(const DeviceInfo& info, FeatureSet features) : info_(info), featu
   }
   if (features.has(Feature::RayTracingPipeline) || features.has(Feature::SerExt) ||
       features.has(Feature::SerNv) || features.has(Feature::MotionBlur) || features.has(Feature::PrimitiveCulling) ||
-      features.has(Feature::TraceRaysIndirect)) {
+      features.has(Feature::TraceRaysIndirect) || features.has(Feature::TraceRaysIndirect2)) {
     rt.rayTracingPipeline = VK_TRUE;
     rt.rayTraversalPrimitiveCulling = features.has(Feature::PrimitiveCulling);
     rt.rayTracingPipelineTraceRaysIndirect = features.has(Feature::TraceRaysIndirect);
@@ -133,6 +136,7 @@ Device::Device(const DeviceInfo& info, FeatureSet features) : info_(info), featu
   if (features.has(Feature::SerNv)) { serNv.rayTracingInvocationReorder = VK_TRUE; link(serNv); }
   if (features.has(Feature::PositionFetch)) { pf.rayTracingPositionFetch = VK_TRUE; link(pf); }
   if (features.has(Feature::MotionBlur)) { mb.rayTracingMotionBlur = VK_TRUE; link(mb); }
+  if (features.has(Feature::TraceRaysIndirect2)) { m1.rayTracingPipelineTraceRaysIndirect2 = VK_TRUE; link(m1); }
   f2.features.shaderInt64 = features.has(Feature::ShaderInt64);
   f2.features.shaderFloat64 = features.has(Feature::ShaderFloat64);
 

@@ -88,11 +88,14 @@ DeviceInfo queryDeviceInfo(VkPhysicalDevice device, uint32_t index) {
       VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_POSITION_FETCH_FEATURES_KHR};
   VkPhysicalDeviceRayTracingMotionBlurFeaturesNV mb{
       VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_MOTION_BLUR_FEATURES_NV};
+  VkPhysicalDeviceRayTracingMaintenance1FeaturesKHR m1{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_MAINTENANCE_1_FEATURES_KHR};
   chain(features, v12);
   const bool hasAs = info.hasExtension(VK_KHR_ACCELERATION_STRUCTURE_EXTENSION_NAME);
   const bool hasRq = info.hasExtension(VK_KHR_RAY_QUERY_EXTENSION_NAME);
   const bool hasPf = info.hasExtension(VK_KHR_RAY_TRACING_POSITION_FETCH_EXTENSION_NAME);
   const bool hasMb = info.hasExtension(VK_NV_RAY_TRACING_MOTION_BLUR_EXTENSION_NAME);
+  const bool hasM1 = info.hasExtension(VK_KHR_RAY_TRACING_MAINTENANCE_1_EXTENSION_NAME);
   if (hasAs) chain(features, as);
   if (hasRt) chain(features, rtf);
   if (hasRq) chain(features, rq);
@@ -100,6 +103,7 @@ DeviceInfo queryDeviceInfo(VkPhysicalDevice device, uint32_t index) {
   if (hasSerNv) chain(features, serNvF);
   if (hasPf) chain(features, pf);
   if (hasMb) chain(features, mb);
+  if (hasM1) chain(features, m1);
   vkGetPhysicalDeviceFeatures2(device, &features);
 
   const bool asOk = hasAs && as.accelerationStructure && v12.bufferDeviceAddress &&
@@ -108,6 +112,7 @@ DeviceInfo queryDeviceInfo(VkPhysicalDevice device, uint32_t index) {
   if (rtOk) info.supported.add(Feature::RayTracingPipeline);
   if (rtOk && rtf.rayTraversalPrimitiveCulling) info.supported.add(Feature::PrimitiveCulling);
   if (rtOk && rtf.rayTracingPipelineTraceRaysIndirect) info.supported.add(Feature::TraceRaysIndirect);
+  if (rtOk && hasM1 && m1.rayTracingPipelineTraceRaysIndirect2) info.supported.add(Feature::TraceRaysIndirect2);
   if (asOk && hasRq && rq.rayQuery) info.supported.add(Feature::RayQuery);
   if (rtOk && hasSerExt && serExtF.rayTracingInvocationReorder) info.supported.add(Feature::SerExt);
   if (rtOk && hasSerNv && serNvF.rayTracingInvocationReorder) info.supported.add(Feature::SerNv);

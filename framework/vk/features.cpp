@@ -21,6 +21,7 @@ std::string featureName(Feature f) {
     case Feature::MotionBlur: return VK_NV_RAY_TRACING_MOTION_BLUR_EXTENSION_NAME;
     case Feature::PrimitiveCulling: return "rayTraversalPrimitiveCulling";
     case Feature::TraceRaysIndirect: return "rayTracingPipelineTraceRaysIndirect";
+    case Feature::TraceRaysIndirect2: return "rayTracingPipelineTraceRaysIndirect2";
     case Feature::ShaderInt64: return "shaderInt64";
     case Feature::ShaderFloat64: return "shaderFloat64";
     case Feature::VulkanMemoryModel: return "vulkanMemoryModel";
@@ -42,6 +43,8 @@ std::vector<const char*> featureExtensions(Feature f) {
     case Feature::RayTracingPipeline:
     case Feature::PrimitiveCulling:
     case Feature::TraceRaysIndirect: return with({VK_KHR_RAY_TRACING_PIPELINE_EXTENSION_NAME});
+    case Feature::TraceRaysIndirect2:
+      return with({VK_KHR_RAY_TRACING_PIPELINE_EXTENSION_NAME, VK_KHR_RAY_TRACING_MAINTENANCE_1_EXTENSION_NAME});
     case Feature::RayQuery: return with({VK_KHR_RAY_QUERY_EXTENSION_NAME});
     case Feature::SerExt:
       return with({VK_KHR_RAY_TRACING_PIPELINE_EXTENSION_NAME,

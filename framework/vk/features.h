@@ -22,6 +22,9 @@ enum class Feature : unsigned {
   PrimitiveCulling,
   // VkPhysicalDeviceRayTracingPipelineFeaturesKHR::rayTracingPipelineTraceRaysIndirect: vkCmdTraceRaysIndirectKHR.
   TraceRaysIndirect,
+  // VkPhysicalDeviceRayTracingMaintenance1FeaturesKHR::rayTracingPipelineTraceRaysIndirect2 (VK_KHR_ray_tracing_
+  // maintenance1): vkCmdTraceRaysIndirect2KHR.
+  TraceRaysIndirect2,
   ShaderInt64,
   ShaderFloat64,
   // VkPhysicalDeviceVulkan12Features::vulkanMemoryModel: modules with OpMemoryModel Vulkan (the layer's corpus).

@@ -316,20 +316,46 @@ uint32_t Ctx::fnExecute(uint32_t payload) {
       f.ifThen(
           e.ieq(kind, cu(kKindHit)),
           [&] {
-            // A record index at or beyond the selector's count is outside the table: nothing runs.
-            f.ifThen(e.ult(index, infoWord(e, info, di::kSelectorRecords)), [&] {
-              const uint32_t hk = e.extract(u, obj, {kMHitKind});
-              const uint32_t tri = e.op(uint32_t(Op::OpLogicalOr), b.tBool(),
-                                        {e.ieq(hk, cu(0xFE)), e.ieq(hk, cu(0xFF))});
-              const uint32_t cell = e.iadd(e.imul(index, cu(2)), e.select(u, tri, cu(0), cu(1)));
-              auto coord = [&](uint32_t v) {
-                return e.op(uint32_t(Op::OpConvertUToF), f32t, {e.imul(v, cu(4))});
-              };
-              const uint32_t x = coord(e.op(uint32_t(Op::OpUMod), u, {cell, cu(1024)}));
-              const uint32_t y = coord(e.op(uint32_t(Op::OpUDiv), u, {cell, cu(1024)}));
-              trace(uint32_t(spv::RayFlagsMask::OpaqueKHR), 0xFF, cu(0), e.construct(v3, {x, y, b.cF32(-1)}), 0.5f,
-                    1.5f);
-            });
+            const uint32_t stride = infoWord(e, info, di::kHitStride);
+            // Stride 0 puts every record at the region's base, which record 0's selector cell reaches.
+            const uint32_t record = e.select(u, e.ieq(stride, cu(0)), cu(0), index);
+            f.ifThen(
+                e.ult(record, infoWord(e, info, di::kSelectorRecords)),
+                [&] {
+                  const uint32_t hk = e.extract(u, obj, {kMHitKind});
+                  const uint32_t tri = e.op(uint32_t(Op::OpLogicalOr), b.tBool(),
+                                            {e.ieq(hk, cu(0xFE)), e.ieq(hk, cu(0xFF))});
+                  const uint32_t cell = e.iadd(e.imul(record, cu(2)), e.select(u, tri, cu(0), cu(1)));
+                  auto coord = [&](uint32_t v) {
+                    return e.op(uint32_t(Op::OpConvertUToF), f32t, {e.imul(v, cu(4))});
+                  };
+                  const uint32_t x = coord(e.op(uint32_t(Op::OpUMod), u, {cell, cu(1024)}));
+                  const uint32_t y = coord(e.op(uint32_t(Op::OpUDiv), u, {cell, cu(1024)}));
+                  trace(uint32_t(spv::RayFlagsMask::OpaqueKHR), 0xFF, cu(0), e.construct(v3, {x, y, b.cF32(-1)}),
+                        0.5f, 1.5f);
+                },
+                [&] {
+                  // Nothing runs. Outside the hit region (index * stride >= size, in 64 bits) that is the
+                  // application's undefined behaviour; inside it the selector is too small (an Indirect2 trace's
+                  // region is known only on the device): 1 + the index goes to the DispatchInfo for the layer to
+                  // report (the largest of them, atomically).
+                  const uint32_t bl = b.tBool(), pair = b.tStructFresh({u, u});
+                  const uint32_t prod = e.op(uint32_t(Op::OpUMulExtended), pair, {index, stride});
+                  const uint32_t lo = e.extract(u, prod, {0}), hi = e.extract(u, prod, {1});
+                  const uint32_t sizeLo = infoWord(e, info, di::kHitSize), sizeHi = infoWord(e, info, di::kHitSize + 1);
+                  const uint32_t inside = e.op(uint32_t(Op::OpLogicalOr), bl,
+                                               {e.ult(hi, sizeHi), e.op(uint32_t(Op::OpLogicalAnd), bl,
+                                                                        {e.ieq(hi, sizeHi), e.ult(lo, sizeLo)})});
+                  f.ifThen(inside, [&] {
+                    const uint32_t word = e.chain(b.tPtr(uint32_t(spv::StorageClass::PhysicalStorageBuffer), u), info,
+                                                  {cu(0), cu(di::kBeyondSelector)});
+                    // Device scope needs VulkanMemoryModelDeviceScope under the Vulkan memory model; QueueFamily
+                    // is valid there (and only there).
+                    const bool vulkanModel = m.memoryModel[0].ops[1] == uint32_t(spv::MemoryModel::Vulkan);
+                    const uint32_t scope = cu(uint32_t(vulkanModel ? spv::Scope::QueueFamily : spv::Scope::Device));
+                    e.op(uint32_t(Op::OpAtomicUMax), u, {word, scope, cu(0), e.iadd(index, cu(1))});
+                  });
+                });
           },
           [&] { trace(0, 0, index, b.cNull(v3), 0.0f, 1.0f); });
       e.call(b.tVoid(), fnSetMode(), {cu(kModeNone)});

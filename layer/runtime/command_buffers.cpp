@@ -11,6 +11,7 @@ void CmdState::fail(const std::string& message) {
 }
 
 void CmdState::clearRecording(DeviceData& dev) {
+  reportBeyondSelector(dev, *this);  // before its DispatchInfo blocks are reused
   failed = false;
   failMessage.clear();
   rtPipeline = VK_NULL_HANDLE;
@@ -46,6 +47,7 @@ bool recordsLoweredTrace(DeviceData& dev, const CmdState& c) {
 void destroyCmd(DeviceData& dev, VkCommandBuffer cb) {
   auto it = dev.cmds.find(cb);
   if (it == dev.cmds.end()) return;
+  reportBeyondSelector(dev, *it->second);
   it->second->hostArena.release(dev);
   it->second->releaseDispatchPools(dev);
   dev.cmds.erase(it);

@@ -95,6 +95,7 @@ VKAPI_ATTR VkResult VKAPI_CALL CreateDevice(VkPhysicalDevice pd, const VkDeviceC
   dev->setLoaderData = loaderData ? loaderData->u.pfnSetDeviceLoaderData : nullptr;
   dev->emulate = emulated && wantsSer;
   dev->fastPath = inst->settings.fastPath;
+  dev->indirectHitRecords = inst->settings.indirectHitRecords;
 
   VkResult r;
   if (!dev->emulate) {

@@ -1,8 +1,8 @@
 // The layer's options (README, "SER emulation layer"): per instance, through the Khronos layer settings library
 // (Vulkan-Utility-Libraries, as the validation layers and Vulkan-ExtensionLayer read theirs), so that
 // VkLayerSettingsCreateInfoEXT in the instance's pNext chain, vk_layer_settings.txt (`ser_emulation.mode`,
-// `ser_emulation.fast_path`) and the library's environment variables (VK_SER_EMULATION_MODE,
-// VK_SER_EMULATION_FAST_PATH) all set them, with the library's precedence among them. The older VK_SER_EMULATION
+// `ser_emulation.fast_path`, `ser_emulation.indirect_hit_records`) and the library's environment variables
+// (VK_SER_EMULATION_MODE, VK_SER_EMULATION_FAST_PATH, VK_SER_EMULATION_INDIRECT_HIT_RECORDS) all set them, with the library's precedence among them. The older VK_SER_EMULATION
 // environment variable still names the mode, and VK_SER_EMULATION_FAST_PATH=0/1 the fast path, over all of them
 // (existing scripts keep working).
 #include <cstdlib>
@@ -19,6 +19,8 @@ namespace {
 
 constexpr const char* kModeSetting = "mode";
 constexpr const char* kFastPathSetting = "fast_path";
+constexpr const char* kIndirectHitRecordsSetting = "indirect_hit_records";
+constexpr uint32_t kMaxIndirectHitRecords = 1u << 23;  // the selector's instance SBT offsets are 24 bits, 2 a record
 
 bool parseMode(const char* v, Mode& out) {
   if (!v) return false;
@@ -56,6 +58,14 @@ LayerSettings readSettings(const VkInstanceCreateInfo* ci, const VkAllocationCal
       uint32_t n = 1;
       vkuGetLayerSettingValues(set, kFastPathSetting, VKU_LAYER_SETTING_TYPE_BOOL32, &n, &on);
       s.fastPath = on == VK_TRUE;
+    }
+    if (vkuHasLayerSetting(set, kIndirectHitRecordsSetting)) {
+      uint32_t records = 0, n = 1;
+      vkuGetLayerSettingValues(set, kIndirectHitRecordsSetting, VKU_LAYER_SETTING_TYPE_UINT32, &n, &records);
+      if (n == 1 && records >= 1 && records <= kMaxIndirectHitRecords) s.indirectHitRecords = records;
+      else
+        layerMessage("setting indirect_hit_records: not a record count from 1 to " +
+                     std::to_string(kMaxIndirectHitRecords) + ", using " + std::to_string(kDefaultIndirectHitRecords));
     }
     vkuDestroyLayerSettingSet(set, alloc);
   }

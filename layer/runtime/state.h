@@ -22,11 +22,14 @@
 namespace serlayer::rt {
 
 enum class Mode { Auto, Force, Off };
-// The layer's options, per instance (settings.cpp): the mode, and whether the fast path is taken (off: every trace
-// is lowered the general way, DESIGN.md "Fast path").
+// The layer's options, per instance (settings.cpp): the mode, whether the fast path is taken (off: every trace
+// is lowered the general way, DESIGN.md "Fast path"), and the hit records the selector covers for a
+// vkCmdTraceRaysIndirect2KHR trace, whose hit region only the device knows (DESIGN.md "Selector TLAS").
+inline constexpr uint32_t kDefaultIndirectHitRecords = 4096;
 struct LayerSettings {
   Mode mode = Mode::Auto;
   bool fastPath = true;
+  uint32_t indirectHitRecords = kDefaultIndirectHitRecords;
 };
 LayerSettings readSettings(const VkInstanceCreateInfo* ci, const VkAllocationCallbacks* alloc);
 // VK_SER_EMULATION_VALIDATE=1: spirv-val on every lowered module at pipeline creation (LoweringOptions::validate).
@@ -174,6 +177,9 @@ struct DispatchRecord {
   uint32_t* entries = nullptr;  // mapped AS entry table; a submit that needs more entries moves it
   uint32_t capacityEntries = 0;
   uint32_t hitRecords = 0;
+  // vkCmdTraceRaysIndirect2KHR: the SBT regions are copied on the device, and an execute beyond the selector
+  // leaves di::kBeyondSelector for the host to report (reportBeyondSelector).
+  bool indirect2 = false;
   bool needsSelector = false;
   bool needsTlasList = false;
   uint32_t descriptorEntries = 0;
@@ -264,6 +270,7 @@ struct DeviceData {
   // The set layout of the layer's set (binding 0: a uniform buffer, every ray tracing stage).
   VkDescriptorSetLayout dispatchSetLayout = VK_NULL_HANDLE;
   bool fastPath = true;  // the instance's setting
+  uint32_t indirectHitRecords = kDefaultIndirectHitRecords;  // the instance's setting
 
   std::mutex mu;  // guards everything below
   std::unordered_map<VkShaderModule, std::vector<uint32_t>> modules;
@@ -286,8 +293,10 @@ struct DeviceData {
   Selector selector;
 
   CmdState* cmd(VkCommandBuffer cb);  // null when the command buffer is not known
-  // Finds the buffer holding [address, address + size): false when no tracked buffer does.
-  bool resolveAddress(VkDeviceAddress address, VkDeviceSize size, VkBuffer& buffer, VkDeviceSize& offset) const;
+  // Finds a buffer holding [address, address + size) created with every usage bit of `need` (as the driver got
+  // it: the layer adds TRANSFER_SRC to some, tracking_buffers.cpp): false when no tracked buffer does.
+  bool resolveAddress(VkDeviceAddress address, VkDeviceSize size, VkBuffer& buffer, VkDeviceSize& offset,
+                      VkBufferUsageFlags2 need = 0) const;
 };
 
 
@@ -299,6 +308,10 @@ void registerDevice(VkDevice, std::unique_ptr<DeviceData>);
 void unregisterDevice(VkDevice);
 
 void layerMessage(const std::string& message);  // "VK_LAYER_SER_emulation: <message>" on stderr
+// An Indirect2 trace of the command buffer whose execute found its hit record beyond the selector: reported
+// through layerMessage (trace_rays.cpp). Only once the GPU is done with the command buffer (reset, begin, free,
+// the device's destruction), with the device mutex held.
+void reportBeyondSelector(const DeviceData& dev, const CmdState& cmd);
 // The same, and, where the instance has VK_EXT_debug_utils enabled, an error message to the application's
 // messengers (vkSubmitDebugUtilsMessageEXT, message id name kMessageIdName).
 void layerMessage(const InstanceData* inst, const std::string& message);

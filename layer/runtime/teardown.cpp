@@ -9,6 +9,7 @@ void destroySelector(DeviceData& dev);  // selector.cpp
 void destroyDeviceState(DeviceData& dev) {
   std::lock_guard lock(dev.mu);
   for (auto& [cb, c] : dev.cmds) {
+    reportBeyondSelector(dev, *c);
     c->hostArena.release(dev);
     c->releaseDispatchPools(dev);
   }

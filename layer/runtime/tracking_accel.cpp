@@ -112,7 +112,7 @@ VKAPI_ATTR void VKAPI_CALL CmdBuildAccelerationStructuresKHR(
       const VkDeviceSize bytes = VkDeviceSize(count) * kInstanceBytes;
       VkBuffer srcBuffer;
       VkDeviceSize srcOffset;
-      if (!dev->resolveAddress(src, bytes, srcBuffer, srcOffset)) {
+      if (!dev->resolveAddress(src, bytes, srcBuffer, srcOffset, VK_BUFFER_USAGE_2_TRANSFER_SRC_BIT)) {
         recorded.refused = "top-level build instance data at " + hex(src) + " is not inside a buffer the layer tracks";
         continue;
       }

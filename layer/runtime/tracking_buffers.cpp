@@ -35,8 +35,8 @@ void forget(DeviceData& dev, VkBuffer buffer) {
 
 }  // namespace
 
-bool DeviceData::resolveAddress(VkDeviceAddress address, VkDeviceSize size, VkBuffer& buffer,
-                                VkDeviceSize& offset) const {
+bool DeviceData::resolveAddress(VkDeviceAddress address, VkDeviceSize size, VkBuffer& buffer, VkDeviceSize& offset,
+                                VkBufferUsageFlags2 need) const {
   // Buffers may alias, so walk back from the last start at or below the address, bounded by the largest
   // buffer size seen.
   auto it = byAddress.upper_bound(address);
@@ -44,7 +44,7 @@ bool DeviceData::resolveAddress(VkDeviceAddress address, VkDeviceSize size, VkBu
     --it;
     if (address - it->first > maxBufferSize) break;
     const BufferInfo& b = buffers.at(it->second);
-    if (address + size <= it->first + b.size) {
+    if (address + size <= it->first + b.size && (b.usage & need) == need) {
       buffer = it->second;
       offset = address - it->first;
       return true;
@@ -63,9 +63,12 @@ VKAPI_ATTR VkResult VKAPI_CALL CreateBuffer(VkDevice device, const VkBufferCreat
   auto* u2 = findInChain<VkBufferUsageFlags2CreateInfo>(ci->pNext, VK_STRUCTURE_TYPE_BUFFER_USAGE_FLAGS_2_CREATE_INFO);
   if (u2) info.usage = u2->usage;
   VkResult r;
-  if (info.usage & VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR) {
-    // Instance data lives in such buffers (VUID-vkCmdBuildAccelerationStructuresKHR-geometry-03673); the
-    // layer copies it with vkCmdCopyBuffer, which needs TRANSFER_SRC (VUID-vkCmdCopyBuffer-srcBuffer-00118).
+  if (info.usage & (VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR |
+                    VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT)) {
+    // Instance data lives in such buffers (VUID-vkCmdBuildAccelerationStructuresKHR-geometry-03673), and
+    // vkCmdTraceRaysIndirect2KHR commands (VUID-vkCmdTraceRaysIndirect2KHR-indirectDeviceAddress-03633); the layer
+    // copies from them with vkCmdCopyBuffer, which needs TRANSFER_SRC (VUID-vkCmdCopyBuffer-srcBuffer-00118).
+    info.usage |= VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
     vku::safe_VkBufferCreateInfo copy(ci);
     copy.usage |= VK_BUFFER_USAGE_TRANSFER_SRC_BIT;
     if (u2)

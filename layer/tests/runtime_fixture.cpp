@@ -101,6 +101,7 @@ void RuntimeTest::SetUp() {
     return std::any_of(available.begin(), available.end(), [&](auto& e) { return std::strcmp(e.extensionName, name) == 0; });
   };
   maintenance5 = has(VK_KHR_MAINTENANCE_5_EXTENSION_NAME);
+  rtMaintenance1 = has(VK_KHR_RAY_TRACING_MAINTENANCE_1_EXTENSION_NAME);
   nestedCommandBuffers = has(VK_EXT_NESTED_COMMAND_BUFFER_EXTENSION_NAME);
   VkPhysicalDeviceMaintenance5FeaturesKHR m5{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_5_FEATURES_KHR, &rt};
   m5.maintenance5 = VK_TRUE;
@@ -118,7 +119,17 @@ void RuntimeTest::SetUp() {
                                     VK_NV_RAY_TRACING_INVOCATION_REORDER_EXTENSION_NAME};
   if (maintenance5) dexts.push_back(VK_KHR_MAINTENANCE_5_EXTENSION_NAME);
   if (nestedCommandBuffers) dexts.push_back(VK_EXT_NESTED_COMMAND_BUFFER_EXTENSION_NAME);
-  ASSERT_EQ(createDevice(&v12, dexts, &device), VK_SUCCESS);
+  // vkCmdTraceRaysIndirect2KHR, where the device has it.
+  VkPhysicalDeviceRayTracingMaintenance1FeaturesKHR m1{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_MAINTENANCE_1_FEATURES_KHR};
+  if (rtMaintenance1) {
+    VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &m1};
+    vkGetPhysicalDeviceFeatures2(physical, &f2);
+    rtMaintenance1 = m1.rayTracingPipelineTraceRaysIndirect2 == VK_TRUE;
+    m1 = {VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_RAY_TRACING_MAINTENANCE_1_FEATURES_KHR, &v12};
+    m1.rayTracingPipelineTraceRaysIndirect2 = VK_TRUE;
+  }
+  if (rtMaintenance1) dexts.push_back(VK_KHR_RAY_TRACING_MAINTENANCE_1_EXTENSION_NAME);
+  ASSERT_EQ(createDevice(rtMaintenance1 ? static_cast<const void*>(&m1) : &v12, dexts, &device), VK_SUCCESS);
   volkLoadDevice(device);
   vkGetDeviceQueue(device, family, 0, &queue);
   VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};

@@ -105,6 +105,7 @@ class RuntimeTest : public ::testing::Test {
   VkDebugUtilsMessengerEXT messenger = VK_NULL_HANDLE;
   bool validation = false;
   bool maintenance5 = false, nestedCommandBuffers = false;  // enabled where the device has them
+  bool rtMaintenance1 = false;  // VK_KHR_ray_tracing_maintenance1 with rayTracingPipelineTraceRaysIndirect2, likewise
   VkPhysicalDeviceRayTracingPipelinePropertiesKHR rtProps{};
 
  public:
