@@ -35,8 +35,8 @@ void main() {
   Words d = Words(info);
   if (id == 0) {
     for (uint i = 0; i < 24; ++i) o[i] = d.w[i];
-    Words table = Words(uvec2(d.w[17], d.w[18]));
-    for (uint i = 0; i < 8 * min(1 + d.w[16], 64); ++i) o[24 + i] = table.w[i];
+    Words table = Words(uvec2(d.w[21], d.w[22]));
+    for (uint i = 0; i < 8 * min(1 + d.w[20], 64); ++i) o[24 + i] = table.w[i];
     Words copy = Words(uvec2(table.w[2], table.w[3]));
     o[600] = copy.w[16 + 12] & 0xFFFFFFu;
   }
@@ -167,13 +167,17 @@ TEST_F(RuntimeDispatch, DispatchInfoSideBufferAndSelector) {
     EXPECT_EQ(o[6], 128u) << "selector records: the power of two >= 100 hit records";
     EXPECT_EQ(selectorRecords, 128u);
     EXPECT_EQ(o[7], hs);
-    EXPECT_EQ(addr(8), hit.deviceAddress);
-    EXPECT_EQ(o[10], hit.stride);
-    EXPECT_EQ(addr(12), miss.deviceAddress);
-    EXPECT_EQ(o[14], miss.stride);
-    EXPECT_NE(addr(17), 0u) << "AS entry table address";
+    // Words 8-19: the miss and hit regions as VkTraceRaysIndirectCommand2KHR holds them (address, size, stride).
+    EXPECT_EQ(addr(8), miss.deviceAddress);
+    EXPECT_EQ(addr(10), miss.size);
+    EXPECT_EQ(addr(12), miss.stride);
+    EXPECT_EQ(addr(14), hit.deviceAddress);
+    EXPECT_EQ(addr(16), hit.size);
+    EXPECT_EQ(addr(18), hit.stride);
+    EXPECT_NE(addr(21), 0u) << "AS entry table address";
+    EXPECT_EQ(o[23], 0u) << "no execute beyond the selector";
     const uint32_t listed = round == 0 ? 1 : 1 + kLate;
-    ASSERT_EQ(o[16], listed) << "TLAS list: every live TLAS";
+    ASSERT_EQ(o[20], listed) << "TLAS list: every live TLAS";
     bool tlasListed = false;
     std::set<VkDeviceAddress> lateListed;
     for (uint32_t e = 0; e < 1 + listed; ++e) {
