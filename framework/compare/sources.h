@@ -65,7 +65,7 @@ inline constexpr Source kSources[] = {
     {"vk.payload", Authority::Spec, "Vulkan raytracing.adoc, Ray Tracing Payloads; SPV_KHR_ray_tracing OpTraceRayKHR",
      "the payload a shader call passes is what the shaders it invokes read and write, and what the caller sees after"},
     {"vk.launch", Authority::Spec,
-     "Vulkan built-ins LaunchIdKHR, LaunchSizeKHR; vkCmdTraceRaysKHR, vkCmdTraceRaysIndirectKHR",
+     "Vulkan built-ins LaunchIdKHR, LaunchSizeKHR; vkCmdTraceRaysKHR, vkCmdTraceRaysIndirectKHR, vkCmdTraceRaysIndirect2KHR",
      "every invocation of the launch runs once, with its own launch id"},
     {"vk.watertight", Authority::Quality,
      "Vulkan raytraversal.adoc, Watertightness: implementations \"should not double-hit or miss\" a shared edge",

@@ -1,8 +1,9 @@
 // A minimised failing program written out so that someone without this suite's build can read it and anyone with
 // it can replay it: <stem>.rgen (the compiled form's ray-generation shader, includes expanded: glslangValidator
-// compiles it alone; the closest-hit and miss shaders are shaders/fuzz_*.r{chit,miss}), <stem>.program (the
-// program, program_text.h), <stem>.original.program (before minimisation) and <stem>.expected.txt (what the
-// reference model expects where the implementation differed, each with its source, and the replay command).
+// compiles it alone; the closest-hit and miss shaders are shaders/fuzz_triangle.rchit, fuzz_sphere.rchit and
+// fuzz.rmiss), <stem>.program (the program, program_text.h), <stem>.original.program (before minimisation) and
+// <stem>.expected.txt (what the reference model expects where the implementation differed, each with its source,
+// and the replay command).
 #pragma once
 
 #include <string>

@@ -192,7 +192,9 @@ void Invisible::run(bool withSer) {
     SCOPED_TRACE(i);
     EXPECT_EQ(r[2 * i], 7 + i) << "raygen's push constant";
     EXPECT_EQ(r[2 * i + 1], 90u) << "miss's push constant, through its own range";
-    if (withSer) EXPECT_EQ(s[i], 163 + i + 100) << "the SER raygen's first and last push-constant words";
+    if (withSer) {
+      EXPECT_EQ(s[i], 163 + i + 100) << "the SER raygen's first and last push-constant words";
+    }
   }
   for (uint32_t i = 0; i < 64; ++i) EXPECT_EQ(c[i], 101 + i) << "compute word " << i;
 
