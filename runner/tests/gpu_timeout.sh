@@ -9,12 +9,12 @@ source "$(dirname "$0")/lib/checks.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 ulimit -c 0
-# The largest launch (758,252 invocations: 1.5 s on the CI machine through the old layer, 0.9 s here through
-# the fast path) against a 150 ms limit, between cases whose submissions take a few ms and must still pass (the
-# one after it on a new device).
-slow=ser.ext.launch_shape.758252.deep_z
+# The device's largest launch (max_launch.xyz: 3 to 4 s on lavapipe through the layer; deep_z's 758,252
+# invocations, 0.22 s since, no longer outlast the limit dependably) against a 150 ms limit, between cases whose
+# submissions take a few ms and must still pass (the one after it on a new device).
+slow=ser.ext.launch_shape.max_launch.xyz
 filter="core.smoke.*:$slow:ser.nv.query.*"
-count=$("$suite" --list --filter "$filter" | wc -l)
+count=$("$suite" --list --tier full --filter "$filter" | wc -l)
 statuses() {  # statuses JSON: "name status" per case
   python3 -c 'import json,sys; [print(c["name"], c["status"]) for c in json.load(open(sys.argv[1]))["cases"]]' "$1"
 }
@@ -26,12 +26,12 @@ check_run() {  # check_run WHAT JSON
 }
 
 expect "single process: a GPU timeout is a Timeout line, exit 1" 1 "^Timeout +$slow " \
-  env SER_GPU_TIMEOUT_MS=150 "$suite" --filter "$filter" --validation=off --json "$tmp/single.json"
+  env SER_GPU_TIMEOUT_MS=150 "$suite" --tier full --filter "$filter" --validation=off --json "$tmp/single.json"
 grep -q '"message": "the GPU did not finish a submission within 150 ms' "$tmp/single.json" &&
   ok "single process: the record names the timeout" || bad "single process: the record lacks the timeout"
 check_run "single process" "$tmp/single.json"
 expect "isolating: a GPU timeout is a Timeout, not a Crash" 1 "^Timeout +$slow " \
-  env SER_GPU_TIMEOUT_MS=150 "$suite" --filter "$filter" --validation=off --isolate --retries 0 --json "$tmp/iso.json"
+  env SER_GPU_TIMEOUT_MS=150 "$suite" --tier full --filter "$filter" --validation=off --isolate --retries 0 --json "$tmp/iso.json"
 check_run "isolating" "$tmp/iso.json"
 # Every submission timing out, none finished in the grace period: devices abandoned one after another, and
 # still a record for each case.
