@@ -54,6 +54,14 @@ add_test(NAME mutation/h100_sample_rescored
 set_tests_properties(mutation/h100_sample_rescored PROPERTIES
   PASS_REGULAR_EXPRESSION "638 killed     4 survived   135 equivalent.*overall score 99.4%, 95% interval 98.4% to 99.8%")
 
+# The interpreted generated programs on lavapipe through the emulation layer (baselines/lavapipe-emulated-fuzz-vm-
+# mutate.json, README "Generated programs"), rescored with their rules: every mutant killed or equivalent.
+add_test(NAME mutation/fuzz_vm_rescored
+  COMMAND ser-mutate --rescore ${PROJECT_SOURCE_DIR}/baselines/lavapipe-emulated-fuzz-vm-mutate.json
+    --equivalent ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_equivalents.txt --expect-all-killed)
+set_tests_properties(mutation/fuzz_vm_rescored PROPERTIES
+  PASS_REGULAR_EXPRESSION "182 killed     0 survived    18 equivalent.*overall score 100.0%")
+
 # The EXT sample of lavapipe through the emulation layer (baselines/lavapipe-emulated-ext-mutate.json, README
 # "Mutation testing"), rescored the same way.
 add_test(NAME mutation/emulated_ext_sample_rescored
