@@ -57,10 +57,22 @@ RayProgram fuzzProgram(const fuzz::Program& p, Dialect d) {
   return r;
 }
 
-RayProgram fuzzVmProgram(Dialect d) {
+// The interpreter in `stage`: ray generation itself, or the closest-hit (hit group 16) or miss shader (miss record
+// 4) a launcher's ray reaches (shaders/fuzz_vm_launch.rgen), one group more before the scene's.
+RayProgram fuzzVmProgram(Dialect d, Stage stage = Stage::Raygen) {
   RayProgram r;
-  r.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "fuzz_vm.rgen", {{"DIALECT", d == Dialect::Ext ? "EXT" : "NV"}}};
+  const Substitutions dialect{{"DIALECT", d == Dialect::Ext ? "EXT" : "NV"}};
   fuzzShaders(r);
+  if (stage == Stage::Raygen) {
+    r.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "fuzz_vm.rgen", dialect};
+    return r;
+  }
+  r.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "fuzz_vm_launch.rgen", {{"STAGE", stageName(stage)}}};
+  if (stage == Stage::Miss) r.miss.push_back({VK_SHADER_STAGE_MISS_BIT_KHR, "fuzz_vm.rmiss", dialect});
+  else
+    r.hitGroups.push_back({ShaderModule{VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, "fuzz_vm.rchit", dialect}, std::nullopt,
+                           ShaderModule{VK_SHADER_STAGE_INTERSECTION_BIT_KHR, "intersection_sphere.rint", {}}});
+  r.recursionDepth = 2;  // the launcher's trace, then the program's
   return r;
 }
 
@@ -71,22 +83,34 @@ FeatureSet fuzzFeatures(bool skips, Dialect d) {
   return f;
 }
 
-RayDispatch fuzzDispatch(RayProgram program, bool skips, Dialect d) {
+// The scene's SBT with the stage's group: its hit groups one group later, and the interpreter's record after
+// the scene's (hit record 16 or miss record 4).
+SbtDesc fuzzVmSbt(const Scene& scene, Stage stage) {
+  SbtDesc sbt = sceneSbt(scene);
+  if (stage == Stage::Raygen) return sbt;
+  for (SbtRecord& h : sbt.hit) h.group += 1;
+  std::vector<uint8_t> id(4, 0);
+  if (stage == Stage::Miss) sbt.miss.push_back({2, id});
+  else sbt.hit.push_back({2, id});
+  return sbt;
+}
+
+RayDispatch fuzzDispatch(RayProgram program, bool skips, Dialect d, Stage stage = Stage::Raygen) {
   const Scene& scene = fuzz::fuzzScene();
   RayDispatch x;
   x.features = fuzzFeatures(skips, d);
   x.program = std::move(program);
   x.scene = &scene;
   x.buffers = sceneInputs(scene);
-  x.sbt = sceneSbtFor(x.program, scene);
+  x.sbt = stage == Stage::Raygen ? sceneSbtFor(x.program, scene) : fuzzVmSbt(scene, stage);
   x.launch.width = kFuzzLanes;
   return x;
 }
 
 // One program's words judged alone; `stats` gathers the float errors.
-Result judge(const fuzz::Program& p, Dialect d, const std::vector<uint32_t>& words, ErrorStats& stats) {
+Result judge(const fuzz::Program& p, Dialect d, const std::vector<uint32_t>& words, ErrorStats& stats, bool raygen = true) {
   Expectations e("lane");
-  fuzz::checkProgram(p, d, words, e, stats);
+  fuzz::checkProgram(p, d, words, e, stats, raygen);
   return e.result();
 }
 
@@ -107,15 +131,17 @@ Result runCompiled(Session& session, const fuzz::Program& p, Dialect d, const st
   return r;
 }
 
-// The programs interpreted in one dispatch: each one's verdict.
-std::vector<Result> interpret(Session& session, const std::vector<fuzz::Program>& programs, Dialect d, ErrorStats& stats) {
+// The programs interpreted in one dispatch, in `stage`: each one's verdict.
+std::vector<Result> interpret(Session& session, const std::vector<fuzz::Program>& programs, Dialect d, ErrorStats& stats,
+                              Stage stage = Stage::Raygen) {
+  const bool raygen = stage == Stage::Raygen;
   std::vector<FuzzVmProgram> table;
   std::vector<uint32_t> code, control;
   std::vector<Ray> rays;
   std::vector<FuzzHitInput> hits;  // rays' twins
   size_t words = 0;
   for (const fuzz::Program& p : programs) {
-    const std::vector<uint32_t> c = fuzz::encode(p, d);
+    const std::vector<uint32_t> c = fuzz::encode(p, d, raygen);
     FuzzVmProgram t{};
     t.code = static_cast<uint32_t>(code.size() / kFuzzVmWords);
     t.rays = static_cast<uint32_t>(rays.size());
@@ -134,7 +160,7 @@ std::vector<Result> interpret(Session& session, const std::vector<fuzz::Program>
     words += size_t(kFuzzLanes) * p.wordsPerLane;
     table.push_back(t);
   }
-  RayDispatch x = fuzzDispatch(fuzzVmProgram(d), true, d);
+  RayDispatch x = fuzzDispatch(fuzzVmProgram(d, stage), true, d, stage);
   x.buffers[0] = BufferSpec::input(1, rays);
   x.buffers.push_back(BufferSpec::output(5, words * 4, 0xA5));
   x.buffers.push_back(BufferSpec::input(6, control));
@@ -146,7 +172,7 @@ std::vector<Result> interpret(Session& session, const std::vector<fuzz::Program>
   std::vector<Result> out;
   for (size_t i = 0; i < programs.size(); ++i) {
     const size_t n = size_t(kFuzzLanes) * programs[i].wordsPerLane;
-    out.push_back(judge(programs[i], d, {all.begin() + table[i].outWord, all.begin() + table[i].outWord + n}, stats));
+    out.push_back(judge(programs[i], d, {all.begin() + table[i].outWord, all.begin() + table[i].outWord + n}, stats, raygen));
   }
   return out;
 }
@@ -155,15 +181,16 @@ int rank(Status s) { return s == Status::Fail ? 3 : s == Status::CompatibilityWa
 
 // Minimises a program whose verdict was `status` (interpreted: each round's candidates in one dispatch) and writes
 // the reproduction to dir; returns what to add to the case's message.
-std::string minimiseInto(Session& session, const std::string& dir, const fuzz::Program& p, Dialect d, Status status) {
+std::string minimiseInto(Session& session, const std::string& dir, const fuzz::Program& p, Dialect d, Stage stage,
+                         Status status) {
   ErrorStats scratch;
   fuzz::MinimiseStats st;
   const fuzz::Program m = fuzz::minimise(p, [&](const std::vector<fuzz::Program>& c) {
     std::vector<bool> fails;
-    for (const Result& r : interpret(session, c, d, scratch)) fails.push_back(r.status == status);
+    for (const Result& r : interpret(session, c, d, scratch, stage)) fails.push_back(r.status == status);
     return fails;
   }, &st);
-  const Result verdict = interpret(session, {m}, d, scratch).front();
+  const Result verdict = interpret(session, {m}, d, scratch, stage).front();
   const std::string how = "minimised from " + std::to_string(st.statementsBefore) + " to " + std::to_string(st.statementsAfter) +
                           " statements in " + std::to_string(st.rounds) + " rounds (" + std::to_string(st.candidates) + " candidates)";
   try {
@@ -176,11 +203,11 @@ std::string minimiseInto(Session& session, const std::string& dir, const fuzz::P
 
 // Programs first..first+count-1, interpreted in one dispatch: each checked alone (its own expectations), the
 // case as strong as its worst program; the message names every program that did not pass and its replay.
-Result runFuzzVm(Session& session, uint64_t first, uint64_t count, Dialect d) {
+Result runFuzzVm(Session& session, uint64_t first, uint64_t count, Dialect d, Stage stage) {
   std::vector<fuzz::Program> programs;
   for (uint64_t seed = first; seed < first + count; ++seed) programs.push_back(fuzz::generate(seed));
   auto stats = std::make_shared<ErrorStats>();
-  const std::vector<Result> results = interpret(session, programs, d, *stats);
+  const std::vector<Result> results = interpret(session, programs, d, *stats, stage);
   const char* minimiseDir = std::getenv("SER_FUZZ_MINIMISE");
   auto sources = std::make_shared<SourceTally>();
   Status worst = Status::Pass;
@@ -200,10 +227,10 @@ Result runFuzzVm(Session& session, uint64_t first, uint64_t count, Dialect d) {
     failures += "; seed " + std::to_string(seed) + " " + std::string(statusName(r.status)) + " (replay: runner/run --fuzz " +
                 std::to_string(seed) + " --filter 'ser." + dialectName(d) + ".fuzz*')";
     if (minimiseDir && *minimiseDir && notPassing <= kMinimisedPerBatch)
-      failures += minimiseInto(session, minimiseDir, programs[i], d, r.status);
+      failures += minimiseInto(session, minimiseDir, programs[i], d, stage, r.status);
     failures += ": " + r.message;
   }
-  Result r{worst, std::to_string(count) + " interpreted programs (seeds " + std::to_string(first) + ".." +
+  Result r{worst, std::to_string(count) + " interpreted programs in " + stageName(stage) + " (seeds " + std::to_string(first) + ".." +
                       std::to_string(first + count - 1) + "), " + std::to_string(checks) + " checks: " +
                       (notPassing ? std::to_string(notPassing) + " did not pass" + failures : std::string("all pass"))};
   // Every seed that did not pass, last, so that runner/compare-runs can set two runs' apart (its three-way report).
@@ -245,12 +272,14 @@ std::vector<Case> fuzzVmFamily() {
   std::vector<Case> cases;
   const auto [first, count] = fuzzSeeds(kFuzzVmCiSeeds);
   for (Dialect d : {Dialect::Ext, Dialect::Nv})
-    for (uint64_t start = first; start < first + count; start += kFuzzVmBatch) {
-      const uint64_t n = std::min(kFuzzVmBatch, first + count - start);
-      CaseParams params{.dialect = d, .family = "fuzz_vm", .seed = start, .check = "programs_" + std::to_string(n)};
-      cases.push_back({params, fuzzFeatures(true, d), nullptr, [d] { return fuzzVmProgram(d).shaders(); },
-                       [start, n, d](Session& s) { return runFuzzVm(s, start, n, d); }});
-    }
+    for (const Stage stage : {Stage::Raygen, Stage::ClosestHit, Stage::Miss})
+      for (uint64_t start = first; start < first + count; start += kFuzzVmBatch) {
+        const uint64_t n = std::min(kFuzzVmBatch, first + count - start);
+        CaseParams params{.dialect = d, .family = "fuzz_vm", .seed = start, .check = "programs_" + std::to_string(n)};
+        if (stage != Stage::Raygen) params.stage = stage;  // ray generation's names stay as they were
+        cases.push_back({params, fuzzFeatures(true, d), nullptr, [d, stage] { return fuzzVmProgram(d, stage).shaders(); },
+                         [start, n, d, stage](Session& s) { return runFuzzVm(s, start, n, d, stage); }});
+      }
   return cases;
 }
 

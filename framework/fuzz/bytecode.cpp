@@ -26,6 +26,7 @@ using Instr = std::array<uint32_t, kFuzzVmWords>;
 
 struct Encoder {
   Dialect d;
+  bool raygen;
   std::vector<Instr> out;
 
   Instr& emit(uint32_t op, const Stmt& s) {
@@ -57,7 +58,7 @@ struct Encoder {
   }
 
   void statement(const Stmt& s) {
-    const bool ext = d == Dialect::Ext;
+    const bool ext = d == Dialect::Ext, fused = ext && raygen;
     switch (s.op) {
       case Op::RecordEmpty: emit(kVmRecordEmpty, s); break;
       case Op::Trace: {
@@ -78,20 +79,22 @@ struct Encoder {
           i[kVmWord] = s.word;
         }
         break;
-      case Op::Reorder: hint(emit(kVmReorder, s), s); break;
+      case Op::Reorder:
+        if (raygen) hint(emit(kVmReorder, s), s);
+        break;
       case Op::Execute: emit(kVmExecute, s)[kVmWord] = s.word; break;
       case Op::ReorderExecute:
-        if (ext) {
+        if (fused) {
           Instr& i = emit(kVmReorderExecute, s);
           hint(i, s);
           i[kVmWord] = s.word;
         } else {
-          hint(emit(kVmReorder, s), s);
+          if (raygen) hint(emit(kVmReorder, s), s);
           emit(kVmExecute, s)[kVmWord] = s.word;
         }
         break;
       case Op::TraceReorderExecute:
-        if (ext) {
+        if (fused) {
           Instr& i = emit(kVmTraceReorderExecute, s);
           traceArgs(i, s);
           hint(i, s);
@@ -100,7 +103,7 @@ struct Encoder {
           Instr& t = emit(kVmTrace, s);
           traceArgs(t, s);
           t[kVmWord] = kVmNoWord;
-          hint(emit(kVmReorder, s), s);
+          if (raygen) hint(emit(kVmReorder, s), s);
           emit(kVmExecute, s)[kVmWord] = s.word;
         }
         break;
@@ -149,8 +152,8 @@ struct Encoder {
 
 }  // namespace
 
-std::vector<uint32_t> encode(const Program& p, Dialect d) {
-  Encoder e{d, {}};
+std::vector<uint32_t> encode(const Program& p, Dialect d, bool raygen) {
+  Encoder e{d, raygen, {}};
   e.block(p.body);
   e.out.push_back(Instr{});  // kVmEnd
   std::vector<uint32_t> words;

@@ -14,8 +14,10 @@
 namespace ser::fuzz {
 
 // p's instructions in d (NV: the fused forms as their parts, no set-index, no ray-flags getter), ending in kVmEnd;
-// kFuzzVmWords words each. Jump targets are relative to the program's first instruction.
-std::vector<uint32_t> encode(const Program& p, Dialect d);
+// kFuzzVmWords words each. Jump targets are relative to the program's first instruction. Outside ray generation
+// (raygen false: the program runs in a closest-hit or miss shader) no reorder: reorderThread goes, and the fused
+// forms become their trace and execute (the reorder instructions are ray generation's alone).
+std::vector<uint32_t> encode(const Program& p, Dialect d, bool raygen = true);
 
 // The instructions a lane executes, in order, when the encoded program runs (a CPU walk of the instructions as
 // fuzz_vm.rgen walks them): opcode, object, and the absolute ray slot and first word (kVmNoWord where none).

@@ -31,6 +31,7 @@ float asFloat(uint32_t w) { return std::bit_cast<float>(w); }
 struct Interpreter {
   const Program& p;
   Dialect d;
+  bool raygen;
   const std::vector<uint32_t>& out;
   Expectations& e;
   ErrorStats& stats;
@@ -337,7 +338,8 @@ struct Interpreter {
       case Op::ReorderExecute: execute(o, s.payload, wordAt(sp, s.word), false, "executing " + what); break;
       case Op::TraceReorderExecute:
         trace(o, rayOf(rayAt(sp, s.ray)));
-        execute(o, s.payload, wordAt(sp, s.word), ext(), (ext() ? "trace-reorder-execute of " : "trace, reorder, execute of ") + what);
+        execute(o, s.payload, wordAt(sp, s.word), ext() && raygen,
+                (ext() && raygen ? "trace-reorder-execute of " : raygen ? "trace, reorder, execute of " : "trace, execute of ") + what);
         break;
       case Op::SetPayload:
         if (s.payload == 2) traceWord = s.value;
@@ -357,9 +359,10 @@ struct Interpreter {
 
 }  // namespace
 
-void checkProgram(const Program& p, Dialect d, const std::vector<uint32_t>& out, Expectations& e, ErrorStats& stats) {
+void checkProgram(const Program& p, Dialect d, const std::vector<uint32_t>& out, Expectations& e, ErrorStats& stats,
+                  bool raygen) {
   for (uint32_t lane = 0; lane < kFuzzLanes; ++lane) {
-    Interpreter in{p, d, out, e, stats};
+    Interpreter in{p, d, raygen, out, e, stats};
     in.lane = lane;
     in.objects.assign(p.objects, Object{});
     for (uint32_t j = 0; j < 2; ++j)

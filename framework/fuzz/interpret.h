@@ -13,7 +13,9 @@
 
 namespace ser::fuzz {
 
-// `out` holds kFuzzLanes * p.wordsPerLane words as the program left them.
-void checkProgram(const Program& p, Dialect d, const std::vector<uint32_t>& out, Expectations& e, ErrorStats& stats);
+// `out` holds kFuzzLanes * p.wordsPerLane words as the program left them. raygen false: the program ran in a
+// closest-hit or miss shader, encoded without reorders (bytecode.h encode), its fused forms as their parts.
+void checkProgram(const Program& p, Dialect d, const std::vector<uint32_t>& out, Expectations& e, ErrorStats& stats,
+                  bool raygen = true);
 
 }  // namespace ser::fuzz

@@ -17,6 +17,7 @@ namespace {
 struct TreeWalk {
   const Program& p;
   Dialect d;
+  bool raygen;
   uint32_t lane;
   std::vector<Step> steps;
   std::array<int, 3> kind{0, 0, 0};  // 0 empty, 1 hit, 2 miss
@@ -31,7 +32,7 @@ struct TreeWalk {
     for (const Stmt& s : body) statement(sp, s);
   }
   void statement(const Space& sp, const Stmt& s) {
-    const bool ext = d == Dialect::Ext;
+    const bool ext = d == Dialect::Ext, fused = ext && raygen;
     const uint32_t ray = sp.rays + s.ray + iteration * sp.rayStride, word = sp.words + s.word + iteration * sp.wordStride;
     const uint32_t o = s.object;
     switch (s.op) {
@@ -44,21 +45,23 @@ struct TreeWalk {
       case Op::Get:
         if (ext || s.getter != Getter::RayFlags) steps.push_back({kVmGet, o, kVmNoWord, word});
         break;
-      case Op::Reorder: steps.push_back({kVmReorder, o, kVmNoWord, kVmNoWord}); break;
+      case Op::Reorder:
+        if (raygen) steps.push_back({kVmReorder, o, kVmNoWord, kVmNoWord});
+        break;
       case Op::Execute: steps.push_back({kVmExecute, o, kVmNoWord, word}); break;
       case Op::ReorderExecute:
-        if (ext) steps.push_back({kVmReorderExecute, o, kVmNoWord, word});
+        if (fused) steps.push_back({kVmReorderExecute, o, kVmNoWord, word});
         else {
-          steps.push_back({kVmReorder, o, kVmNoWord, kVmNoWord});
+          if (raygen) steps.push_back({kVmReorder, o, kVmNoWord, kVmNoWord});
           steps.push_back({kVmExecute, o, kVmNoWord, word});
         }
         break;
       case Op::TraceReorderExecute:
         kind[o] = hits(ray) ? 1 : 2;
-        if (ext) steps.push_back({kVmTraceReorderExecute, o, ray, word});
+        if (fused) steps.push_back({kVmTraceReorderExecute, o, ray, word});
         else {
           steps.push_back({kVmTrace, o, ray, kVmNoWord});
-          steps.push_back({kVmReorder, o, kVmNoWord, kVmNoWord});
+          if (raygen) steps.push_back({kVmReorder, o, kVmNoWord, kVmNoWord});
           steps.push_back({kVmExecute, o, kVmNoWord, word});
         }
         break;
@@ -92,11 +95,12 @@ TEST(FuzzVm, EncodedProgramsRunTheCompiledBodysStatements) {
   size_t steps = 0;
   for (uint64_t seed = 1; seed <= 300; ++seed) {
     const Program p = generate(seed);
-    for (Dialect d : {Dialect::Ext, Dialect::Nv}) {
-      const std::vector<uint32_t> code = encode(p, d);
+    for (Dialect d : {Dialect::Ext, Dialect::Nv})
+      for (const bool raygen : {true, false}) {
+      const std::vector<uint32_t> code = encode(p, d, raygen);
       ASSERT_EQ(code.size() % kFuzzVmWords, 0u);
       for (uint32_t lane = 0; lane < kFuzzLanes; ++lane) {
-        TreeWalk tree{p, d, lane, {}};
+        TreeWalk tree{p, d, raygen, lane, {}};
         tree.block({}, p.body);
         const std::vector<Step> vm = walkEncoded(code, d, p.control, lane, [&](uint32_t slot) { return tree.hits(slot); });
         ASSERT_EQ(vm, tree.steps) << "seed " << seed << " lane " << lane;
