@@ -76,10 +76,13 @@ RayProgram fuzzVmProgram(Dialect d, Stage stage = Stage::Raygen) {
   return r;
 }
 
-// Primitive culling where the program's rays may skip triangles or AABBs (raytraversal.adoc, Ray Primitive Culling).
+// Primitive culling where the program's rays may skip triangles or AABBs (raytraversal.adoc, Ray Primitive
+// Culling); ray queries where an EXT program may record from one (only programs whose rays may skip primitives
+// do: program.h, Op::RecordFromQuery).
 FeatureSet fuzzFeatures(bool skips, Dialect d) {
   FeatureSet f{Feature::RayTracingPipeline, dialectFeature(d)};
   if (skips) f.add(Feature::PrimitiveCulling);
+  if (skips && d == Dialect::Ext) f.add(Feature::RayQuery);
   return f;
 }
 

@@ -144,6 +144,24 @@ void runProgram() {
           hoRecordHit(h[o], tlas, hi.instanceId, hi.primitiveId, hi.geometryIndex, hi.hitKind, r.sbtOffset & 0xFu, r.sbtStride & 0xFu, r.origin, r.tMin, r.direction, hi.t, 1);
       }
 #endif
+    } else if (op == kVmRecordFromQuery) {
+      const uint slot = rayAt(code[at + kVmRay]);
+      const RayInput r = rays[slot];
+      const FuzzHitInput hi = hitInputs[slot];
+      if (hi.valid == 0u) {
+        hoRecordEmpty(h[o]);
+      } else {
+#if defined(SER_EXT)
+        // A query that confirms every candidate (its ray skips AABBs: triangles only), recorded naming a record.
+        rayQueryEXT q;
+        rayQueryInitializeEXT(q, tlas, r.flags, r.cullMask, r.origin, r.tMin, r.direction, r.tMax);
+        while (rayQueryProceedEXT(q)) rayQueryConfirmIntersectionEXT(q);
+        hoRecordFromQuery(h[o], q, hi.sbtRecordIndex, 0);
+#else
+        // NV has no queries: the trace of that ray (the record its hit names).
+        hoTraceRay(h[o], tlas, r.flags, r.cullMask, r.sbtOffset, r.sbtStride, r.missIndex, r.origin, r.tMin, r.direction, r.tMax, 2);
+#endif
+      }
     } else if (op == kVmSetIndex) {
 #if defined(SER_EXT)
       if (!hoIsEmpty(h[o])) hoSetSbtRecordIndex(h[o], hoGetSbtRecordIndex(h[o]) ^ code[at + kVmValue]);

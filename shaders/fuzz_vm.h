@@ -26,6 +26,7 @@ SER_CONST uint kVmJump = 12u;           // word 14: the target
 SER_CONST uint kVmLoop = 13u;           // words 7-10: count, divergent, body rays, body words; 14, 15: ray, word
 SER_CONST uint kVmLoopEnd = 14u;        // word 14: the loop body's first instruction
 SER_CONST uint kVmRecordHit = 15u;      // NV record-hit (word 7: 0, or the index's xor: WithIndex); EXT: trace, set-index
+SER_CONST uint kVmRecordFromQuery = 16u;  // EXT record-from-query of a query confirming every triangle; NV: trace
 
 SER_CONST uint kVmNoWord = 0xFFFFFFFFu;
 

@@ -3,6 +3,7 @@
 #extension GL_EXT_scalar_block_layout : require
 #extension GL_EXT_buffer_reference : require
 #extension GL_EXT_buffer_reference_uvec2 : require
+#extension GL_EXT_ray_query : require
 // Generated SER programs, interpreted in the closest-hit fuzz_vm_launch.rgen's ray reaches (fuzz_vm.glsl).
 #define SER_${DIALECT}
 #include "fuzz_vm.glsl"

@@ -108,8 +108,9 @@ struct Encoder {
         }
         break;
       case Op::SetPayload: emit(kVmSetPayload, s)[kVmValue] = s.value; break;
-      case Op::RecordHit: {
-        Instr& i = emit(kVmRecordHit, s);
+      case Op::RecordHit:
+      case Op::RecordFromQuery: {
+        Instr& i = emit(s.op == Op::RecordHit ? kVmRecordHit : kVmRecordFromQuery, s);
         i[kVmRay] = s.ray;
         i[kVmValue] = s.value;
         break;
@@ -185,6 +186,10 @@ std::vector<Step> walkEncoded(const std::vector<uint32_t>& code, Dialect d, cons
         steps.push_back({op, o, rayAt(i[kVmRay]), wordAt(i[kVmWord])});
         break;
       case kVmRecordMiss: kind[o] = kMiss; steps.push_back({op, o, rayAt(i[kVmRay]), kVmNoWord}); break;
+      case kVmRecordFromQuery:  // a lane without a hit records an empty object, in both dialects
+        kind[o] = tracedIsHit(rayAt(i[kVmRay])) ? kHit : kEmpty;
+        steps.push_back({op, o, rayAt(i[kVmRay]), kVmNoWord});
+        break;
       case kVmRecordHit:
         kind[o] = tracedIsHit(rayAt(i[kVmRay])) ? kHit : d == Dialect::Ext ? kMiss : kEmpty;
         steps.push_back({op, o, rayAt(i[kVmRay]), kVmNoWord});

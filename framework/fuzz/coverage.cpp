@@ -66,7 +66,8 @@ void countCoverage(const Program& p, Dialect d, std::map<std::string, uint64_t>&
   const std::string suffix = ext ? "EXT" : "NV";
   const auto instr = [&](const std::string& name) { c["instruction." + name + suffix]++; };
   static const char* ops[] = {"record_empty", "trace", "record_miss", "set_index", "get", "reorder", "execute",
-                              "reorder_execute", "trace_reorder_execute", "set_payload", "if", "loop", "record_hit"};
+                              "reorder_execute", "trace_reorder_execute", "set_payload", "if", "loop", "record_hit",
+                              "record_from_query"};
   const auto reorderThread = [&](ReorderForm f) { instr(f == ReorderForm::Hint ? "OpReorderThreadWithHint" : "OpReorderThreadWithHitObject"); };
   std::function<void(const std::vector<Stmt>&)> walk = [&](const std::vector<Stmt>& body) {
     for (const Stmt& s : body) {
@@ -121,6 +122,10 @@ void countCoverage(const Program& p, Dialect d, std::map<std::string, uint64_t>&
             instr("OpHitObjectRecordEmpty");  // lanes with no hit to record
           }
           break;
+        case Op::RecordFromQuery:
+          instr(ext ? "OpHitObjectRecordFromQuery" : "OpHitObjectTraceRay");
+          instr("OpHitObjectRecordEmpty");  // lanes with no hit to record
+          break;
         case Op::If:
           if (s.cond == Cond::IsHit) instr("OpHitObjectIsHit");
           if (s.cond == Cond::IsMiss) instr("OpHitObjectIsMiss");
@@ -170,7 +175,6 @@ std::vector<std::string> serInstructions(Dialect d) {
 const std::map<std::string, std::string>& notGenerated(Dialect d) {
   static const std::string motion = "motion: no device here has VK_NV_ray_tracing_motion_blur (ser.<d>.motion.* cover it)";
   static const std::map<std::string, std::string> ext = {
-      {"OpHitObjectRecordFromQueryEXT", "record-from-query: ser.ext.record_from_query* cover it; not generated yet"},
       {"OpHitObjectGetIntersectionTriangleVertexPositionsEXT", "position fetch: ser.ext.triangle_vertex_positions* cover it"},
       {"OpHitObjectGetCurrentTimeEXT", motion},
       {"OpHitObjectRecordMissMotionEXT", motion},

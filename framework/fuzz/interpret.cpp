@@ -22,6 +22,7 @@ struct Object {
   uint32_t record = 0;    // the hit group or miss record it names
   bool traced = false;    // made by a trace
   bool indexSet = false;  // its record set by set-index
+  bool fromQuery = false;  // recorded from a query, naming its record
 };
 
 using Words = std::array<uint32_t, kFuzzPayloadWords>;
@@ -114,7 +115,7 @@ struct Interpreter {
       case Getter::WorldOrigin: exact3(w, name, o.ray.origin); return;
       case Getter::WorldDirection: exact3(w, name, o.ray.direction); return;
       case Getter::SbtIndex: {
-        const auto u = e.under(o.indexSet ? src("spv.set_sbt_index") : src("spv.get.sbt_index"));
+        const auto u = e.under(o.fromQuery ? src("spv.from_query") : o.indexSet ? src("spv.set_sbt_index") : src("spv.get.sbt_index"));
         e.equal(lane, field(w, name), o.record, got(w));
         return;
       }
@@ -324,6 +325,21 @@ struct Interpreter {
         }
         o.record = in.sbtRecordIndex;
         o.indexSet = s.value != 0;
+        break;
+      }
+      case Op::RecordFromQuery: {
+        const uint32_t slot = rayAt(sp, s.ray);
+        const FuzzHitInput& in = p.hits[size_t(lane) * p.raysPerLane + slot];
+        if (!in.valid) {  // no hit to record: the lane records an empty object
+          o = Object{};
+          break;
+        }
+        trace(o, rayOf(slot));  // NV: that trace; EXT: the hit the query commits (its ray skips AABBs)
+        if (ext()) {
+          o.traced = false;
+          o.fromQuery = true;
+          o.record = in.sbtRecordIndex;
+        }
         break;
       }
       case Op::SetIndex:

@@ -51,7 +51,9 @@ struct Generator {
   uint32_t sites;
 
   static uint32_t sitesOf(Op op) {
-    return op == Op::Trace || op == Op::Execute || op == Op::ReorderExecute || op == Op::RecordHit ? 1
+    return op == Op::Trace || op == Op::Execute || op == Op::ReorderExecute || op == Op::RecordHit ||
+                   op == Op::RecordFromQuery
+               ? 1
            : op == Op::TraceReorderExecute                                                      ? 2
                                                                                                 : 0;
   }
@@ -84,7 +86,7 @@ struct Generator {
     static constexpr std::pair<Op, uint32_t> weights[] = {
         {Op::RecordEmpty, 4}, {Op::Trace, 18}, {Op::RecordMiss, 7}, {Op::SetIndex, 6}, {Op::Get, 26},
         {Op::Reorder, 8}, {Op::Execute, 13}, {Op::ReorderExecute, 5}, {Op::TraceReorderExecute, 6},
-        {Op::SetPayload, 3}, {Op::If, 7}, {Op::Loop, 4}, {Op::RecordHit, 6}};
+        {Op::SetPayload, 3}, {Op::If, 7}, {Op::Loop, 4}, {Op::RecordHit, 6}, {Op::RecordFromQuery, 5}};
     uint32_t total = 0;
     for (const auto& w : weights) total += w.second;
     Op op = Op::Get;
@@ -94,6 +96,7 @@ struct Generator {
     }
     if ((op == Op::If || op == Op::Loop) && depth >= 2) op = Op::Get;
     if (op == Op::Loop && inLoop) op = Op::If;
+    if (op == Op::RecordFromQuery && !skips) op = Op::RecordHit;
     if (sitesOf(op) > sites) op = Op::Get;
     sites -= sitesOf(op);
     Stmt s;
@@ -113,9 +116,14 @@ struct Generator {
         break;
       case Op::SetIndex: s.value = 1 + rng.below(3); break;
       case Op::RecordHit:
+      case Op::RecordFromQuery:
         traceArgs(s, rays);
         s.literal = 0;  // record-hit is given the lane's values (EXT traces the same ray)
         s.value = rng.percent(50) ? 0 : 1 + rng.below(3);  // with an index: another record of the hit's kind
+        if (op == Op::RecordFromQuery) {  // every lane's ray skips AABBs: the query's candidates are triangles only
+          s.args.flags = (s.args.flags & ~kRaySkipTriangles) | kRaySkipAabbs;
+          s.literal = kLitFlags;
+        }
         break;
       case Op::Get:
         s.getter = static_cast<Getter>(rng.below(kGetterCount));
@@ -235,16 +243,19 @@ Program generate(uint64_t seed) {
       // encodes the index it is given, so it gets a miss record's.
       if (s.op == Op::RecordMiss) r->missIndex &= 0xFFFF;
       // Record-hit wants a ray that hits: a few more draws for one (a lane left without records an empty object).
+      const bool records = s.op == Op::RecordHit || s.op == Op::RecordFromQuery;
       HitRecord h;
-      if (s.op == Op::RecordHit) h = referenceOutcome(*r);
-      for (int k = 0; s.op == Op::RecordHit && !h.hit && k < 8; ++k)
-        if (std::optional<Ray> again = pickRay(rng, s.literal, s.args, true, p.skipsPrimitives)) {
+      if (records) h = referenceOutcome(*r);
+      for (int k = 0; records && !h.hit && k < 8; ++k) {
+        const glm::vec3 at = quadPoint(rng);  // aimed at the quad, the triangles a query can commit
+        if (std::optional<Ray> again = pickRay(rng, s.literal, s.args, true, p.skipsPrimitives, &at)) {
           r = again;
           h = referenceOutcome(*r);
         }
+      }
       const size_t at = size_t(lane) * p.raysPerLane + slot;
       p.rays[at] = *r;
-      if (s.op == Op::RecordHit && h.hit) {
+      if (records && h.hit) {
         FuzzHitInput& in = p.hits[at];
         in.instanceId = static_cast<int32_t>(h.instanceIndex);
         in.primitiveId = static_cast<int32_t>(h.primitiveIndex);
@@ -473,6 +484,27 @@ struct Emitter {
           line(in + 2, call + head + index + tail + "1);");
           line(in + 1, "}");
         }
+        line(in, "}");
+        break;
+      case Op::RecordFromQuery:
+        line(in, "{");
+        line(in + 1, "const RayInput r = rays[" + ray(sp, s.ray) + "];");
+        line(in + 1, "const FuzzHitInput hi = hitInputs[" + ray(sp, s.ray) + "];");
+        line(in + 1, "if (hi.valid == 0u) {");
+        line(in + 2, "hoRecordEmpty(" + o + ");");
+        line(in + 1, "} else {");
+        if (ext) {
+          // A query that confirms every candidate (its ray skips AABBs: triangles only), recorded naming a record.
+          line(in + 2, "rayQueryEXT q;");
+          line(in + 2, "rayQueryInitializeEXT(q, tlas, r.flags, r.cullMask, r.origin, r.tMin, r.direction, r.tMax);");
+          line(in + 2, "while (rayQueryProceedEXT(q)) rayQueryConfirmIntersectionEXT(q);");
+          line(in + 2, "hoRecordFromQuery(" + o + ", q, hi.sbtRecordIndex, 0);");
+        } else {
+          // NV has no queries: the trace of that ray (the record its hit names).
+          line(in + 2, "hoTraceRay(" + o + ", tlas, r.flags, r.cullMask, r.sbtOffset, r.sbtStride, r.missIndex, r.origin, "
+                       "r.tMin, r.direction, r.tMax, 2);");
+        }
+        line(in + 1, "}");
         line(in, "}");
         break;
       case Op::SetPayload:

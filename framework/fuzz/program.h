@@ -43,10 +43,15 @@ enum class Op {
   If,
   Loop,
   RecordHit,  // NV hitObjectRecordHitNV (value 0) or ...WithIndexNV (index ^ value); EXT: trace, and set-index
+  // EXT hitObjectRecordFromQueryEXT of a ray query that confirms every triangle (its ray skips AABBs), naming the
+  // hit's record (xor value); NV, which has no queries: the trace of that ray. Only in programs whose rays may skip
+  // primitives (Program::skipsPrimitives), so a case's features follow from the seed's first draw.
+  RecordFromQuery,
 };
 // Statements that read a ray slot of the lane.
 inline bool usesRay(Op op) {
-  return op == Op::Trace || op == Op::RecordMiss || op == Op::TraceReorderExecute || op == Op::RecordHit;
+  return op == Op::Trace || op == Op::RecordMiss || op == Op::TraceReorderExecute || op == Op::RecordHit ||
+         op == Op::RecordFromQuery;
 }
 
 enum class Getter {

@@ -95,7 +95,7 @@ struct Reader {
       }
       const auto m = fields(l, "stmt");
       Stmt s;
-      s.op = static_cast<Op>(get(m, "op", uint32_t(Op::RecordHit)));
+      s.op = static_cast<Op>(get(m, "op", uint32_t(Op::RecordFromQuery)));
       s.object = get(m, "object", 2);
       s.payload = get(m, "payload", 2);
       s.getter = static_cast<Getter>(get(m, "getter", kGetterCount - 1));

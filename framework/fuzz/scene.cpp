@@ -81,7 +81,24 @@ HitRecord referenceOutcome(const Ray& ray) {
   return h;
 }
 
-std::optional<Ray> pickRay(Rng& rng, uint32_t fixed, const Ray& like, bool determinate, bool skips) {
+glm::vec3 quadPoint(Rng& rng) {
+  const Scene& s = fuzzScene();
+  const Instance& quad = s.instances[1];
+  const Triangles& t = s.blases[quad.blas].geometries[0].triangles();
+  const uint32_t tri = rng.below(static_cast<uint32_t>(t.indices.size() / 3));
+  float u = rng.uniform(0.05f, 0.95f), v = rng.uniform(0.05f, 0.95f);
+  if (u + v > 0.95f) {  // fold into the triangle, away from its long edge
+    u = 0.95f - u;
+    v = 0.95f - v;
+  }
+  const glm::vec3 a = t.vertices[t.indices[3 * tri]], b = t.vertices[t.indices[3 * tri + 1]], c = t.vertices[t.indices[3 * tri + 2]];
+  const glm::vec3 p = a + u * (b - a) + v * (c - a);
+  glm::vec3 w;
+  for (int r = 0; r < 3; ++r) w[r] = quad.transform.m[r][0] * p.x + quad.transform.m[r][1] * p.y + quad.transform.m[r][2] * p.z + quad.transform.m[r][3];
+  return w;
+}
+
+std::optional<Ray> pickRay(Rng& rng, uint32_t fixed, const Ray& like, bool determinate, bool skips, const glm::vec3* aim) {
   for (int attempt = 0; attempt < 64; ++attempt) {
     Ray r = drawArguments(rng, skips);
     if (fixed & kLitFlags) r.flags = like.flags;
@@ -93,6 +110,12 @@ std::optional<Ray> pickRay(Rng& rng, uint32_t fixed, const Ray& like, bool deter
     const bool down = rng.percent(75);
     r.origin = {rng.uniform(-3.5f, 6.5f), rng.uniform(-0.5f, 5.0f), down ? 5.0f : -3.0f};
     r.direction = {rng.uniform(-0.25f, 0.25f), rng.uniform(-0.25f, 0.25f), down ? -1.0f : 1.0f};
+    if (aim) {  // through the point, from above or below it
+      r.direction = {rng.uniform(-0.1f, 0.1f), rng.uniform(-0.1f, 0.1f), down ? -1.0f : 1.0f};
+      const float t = (aim->z - r.origin.z) / r.direction.z;
+      r.origin.x = aim->x - t * r.direction.x;
+      r.origin.y = aim->y - t * r.direction.y;
+    }
     if (rng.percent(20)) r.direction *= rng.uniform(0.25f, 4.0f);  // not normalized: t scales
     static constexpr float tMins[] = {0.0f, 0.0f, 0.5f, 1.0f, 3.9f};
     r.tMin = tMins[rng.below(5)];

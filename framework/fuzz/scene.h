@@ -19,7 +19,12 @@ inline constexpr uint32_t kFuzzMissRecords = 4;
 // A ray for one trace: its arguments drawn from rng (those in `fixed`, LiteralArg bits, taken from `like`),
 // its geometry redrawn until the reference model gives one outcome that survives moving the origin, the
 // direction and the t bounds by a margin (so float error cannot change it). Nothing after 64 tries.
-std::optional<Ray> pickRay(Rng& rng, uint32_t fixed, const Ray& like, bool determinate, bool skips);
+// aim: the ray's origin straight above or below that world point (tilted a little), not anywhere over the scene.
+std::optional<Ray> pickRay(Rng& rng, uint32_t fixed, const Ray& like, bool determinate, bool skips,
+                           const glm::vec3* aim = nullptr);
+// A point of the quad (instance 1, both triangles) in world space, drawn from rng: where record-hit and
+// record-from-query aim when a ray over the whole scene found no hit.
+glm::vec3 quadPoint(Rng& rng);
 // A trace's arguments but its geometry: valid flags (SkipTriangles and SkipAABBs only when `skips`), cull mask,
 // SBT offset and stride (bits above the low 4 too), miss index (bits above the low 16 too).
 Ray drawArguments(Rng& rng, bool skips);

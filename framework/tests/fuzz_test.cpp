@@ -45,7 +45,7 @@ TEST(Fuzz, SameSeedSameProgram) {
 TEST(Fuzz, PinnedStream) {
   // Seed 1's program, both dialects' text and every ray: a different value means another generator or another
   // reference model's choices, and every recorded seed means another program.
-  EXPECT_EQ(programHash(1), 0xBA5FCEFFC8F5464Cull) << std::hex << programHash(1);
+  EXPECT_EQ(programHash(1), 0x5F0E8B13DD359313ull) << std::hex << programHash(1);
 }
 
 TEST(Fuzz, TraceRaysHaveOneOutcome) {
@@ -64,7 +64,7 @@ TEST(Fuzz, SeedsCoverTheSurface) {
   for (uint64_t seed = 1; seed <= 200; ++seed)
     for (Dialect d : {Dialect::Ext, Dialect::Nv}) countCoverage(generate(seed), d, c);
   for (const char* op : {"record_empty", "trace", "record_miss", "set_index", "get", "reorder", "execute",
-                         "reorder_execute", "trace_reorder_execute", "set_payload", "if", "loop", "record_hit"})
+                         "reorder_execute", "trace_reorder_execute", "set_payload", "if", "loop", "record_hit", "record_from_query"})
     EXPECT_GT(c[std::string("op.") + op], 0u) << op;
   for (uint32_t g = 0; g < kGetterCount; ++g) EXPECT_GT(c[std::string("getter.") + getterName(Getter(g))], 0u) << g;
   for (uint32_t bit = 1; bit <= kRaySkipAabbs; bit <<= 1) {

@@ -70,6 +70,10 @@ struct TreeWalk {
         kind[o] = hits(ray) ? 1 : ext ? 2 : 0;
         steps.push_back({kVmRecordHit, o, ray, kVmNoWord});
         break;
+      case Op::RecordFromQuery:
+        kind[o] = hits(ray) ? 1 : 0;
+        steps.push_back({kVmRecordFromQuery, o, ray, kVmNoWord});
+        break;
       case Op::If: {
         const bool taken = s.cond == Cond::Control  ? p.control[s.condA] != 0
                            : s.cond == Cond::LaneMod ? lane % s.condA == s.condB
