@@ -57,11 +57,19 @@ RayProgram fuzzProgram(const fuzz::Program& p, Dialect d) {
   return r;
 }
 
-// The interpreter in `stage`: ray generation itself, or the closest-hit (hit group 16) or miss shader (miss record
-// 4) a launcher's ray reaches (shaders/fuzz_vm_launch.rgen), one group more before the scene's.
-RayProgram fuzzVmProgram(Dialect d, Stage stage = Stage::Raygen) {
+// Where the interpreter runs and whether EXT's record-from-query uses a ray query (else the trace of its ray, as
+// NV's: devices without VK_KHR_ray_query, the NVIDIA data-centre GPUs here among them, run the rest).
+struct VmForm {
+  Stage stage = Stage::Raygen;
+  bool queries = false;
+};
+
+// The interpreter in `f.stage`: ray generation itself, or the closest-hit (hit group 16) or miss shader (miss
+// record 4) a launcher's ray reaches (shaders/fuzz_vm_launch.rgen), one group more before the scene's.
+RayProgram fuzzVmProgram(Dialect d, VmForm f = {}) {
+  const Stage stage = f.stage;
   RayProgram r;
-  const Substitutions dialect{{"DIALECT", d == Dialect::Ext ? "EXT" : "NV"}};
+  const Substitutions dialect{{"DIALECT", d == Dialect::Ext ? "EXT" : "NV"}, {"QUERIES", f.queries ? "1" : "0"}};
   fuzzShaders(r);
   if (stage == Stage::Raygen) {
     r.raygen = {VK_SHADER_STAGE_RAYGEN_BIT_KHR, "fuzz_vm.rgen", dialect};
@@ -98,6 +106,14 @@ SbtDesc fuzzVmSbt(const Scene& scene, Stage stage) {
   return sbt;
 }
 
+// The interpreter's device: primitive culling (its programs' rays may skip primitives) and, for the from-query
+// form, ray queries.
+FeatureSet fuzzVmFeatures(Dialect d, VmForm f) {
+  FeatureSet s{Feature::RayTracingPipeline, dialectFeature(d), Feature::PrimitiveCulling};
+  if (f.queries) s.add(Feature::RayQuery);
+  return s;
+}
+
 RayDispatch fuzzDispatch(RayProgram program, bool skips, Dialect d, Stage stage = Stage::Raygen) {
   const Scene& scene = fuzz::fuzzScene();
   RayDispatch x;
@@ -111,9 +127,10 @@ RayDispatch fuzzDispatch(RayProgram program, bool skips, Dialect d, Stage stage 
 }
 
 // One program's words judged alone; `stats` gathers the float errors.
-Result judge(const fuzz::Program& p, Dialect d, const std::vector<uint32_t>& words, ErrorStats& stats, bool raygen = true) {
+Result judge(const fuzz::Program& p, Dialect d, const std::vector<uint32_t>& words, ErrorStats& stats, bool raygen = true,
+             bool queries = true) {
   Expectations e("lane");
-  fuzz::checkProgram(p, d, words, e, stats, raygen);
+  fuzz::checkProgram(p, d, words, e, stats, raygen, queries);
   return e.result();
 }
 
@@ -136,7 +153,8 @@ Result runCompiled(Session& session, const fuzz::Program& p, Dialect d, const st
 
 // The programs interpreted in one dispatch, in `stage`: each one's verdict.
 std::vector<Result> interpret(Session& session, const std::vector<fuzz::Program>& programs, Dialect d, ErrorStats& stats,
-                              Stage stage = Stage::Raygen) {
+                              VmForm f = {}) {
+  const Stage stage = f.stage;
   const bool raygen = stage == Stage::Raygen;
   std::vector<FuzzVmProgram> table;
   std::vector<uint32_t> code, control;
@@ -163,7 +181,8 @@ std::vector<Result> interpret(Session& session, const std::vector<fuzz::Program>
     words += size_t(kFuzzLanes) * p.wordsPerLane;
     table.push_back(t);
   }
-  RayDispatch x = fuzzDispatch(fuzzVmProgram(d, stage), true, d, stage);
+  RayDispatch x = fuzzDispatch(fuzzVmProgram(d, f), true, d, stage);
+  x.features = fuzzVmFeatures(d, f);
   x.buffers[0] = BufferSpec::input(1, rays);
   x.buffers.push_back(BufferSpec::output(5, words * 4, 0xA5));
   x.buffers.push_back(BufferSpec::input(6, control));
@@ -175,7 +194,8 @@ std::vector<Result> interpret(Session& session, const std::vector<fuzz::Program>
   std::vector<Result> out;
   for (size_t i = 0; i < programs.size(); ++i) {
     const size_t n = size_t(kFuzzLanes) * programs[i].wordsPerLane;
-    out.push_back(judge(programs[i], d, {all.begin() + table[i].outWord, all.begin() + table[i].outWord + n}, stats, raygen));
+    out.push_back(judge(programs[i], d, {all.begin() + table[i].outWord, all.begin() + table[i].outWord + n}, stats, raygen,
+                        f.queries));
   }
   return out;
 }
@@ -184,16 +204,16 @@ int rank(Status s) { return s == Status::Fail ? 3 : s == Status::CompatibilityWa
 
 // Minimises a program whose verdict was `status` (interpreted: each round's candidates in one dispatch) and writes
 // the reproduction to dir; returns what to add to the case's message.
-std::string minimiseInto(Session& session, const std::string& dir, const fuzz::Program& p, Dialect d, Stage stage,
+std::string minimiseInto(Session& session, const std::string& dir, const fuzz::Program& p, Dialect d, VmForm f,
                          Status status) {
   ErrorStats scratch;
   fuzz::MinimiseStats st;
   const fuzz::Program m = fuzz::minimise(p, [&](const std::vector<fuzz::Program>& c) {
     std::vector<bool> fails;
-    for (const Result& r : interpret(session, c, d, scratch, stage)) fails.push_back(r.status == status);
+    for (const Result& r : interpret(session, c, d, scratch, f)) fails.push_back(r.status == status);
     return fails;
   }, &st);
-  const Result verdict = interpret(session, {m}, d, scratch, stage).front();
+  const Result verdict = interpret(session, {m}, d, scratch, f).front();
   const std::string how = "minimised from " + std::to_string(st.statementsBefore) + " to " + std::to_string(st.statementsAfter) +
                           " statements in " + std::to_string(st.rounds) + " rounds (" + std::to_string(st.candidates) + " candidates)";
   try {
@@ -206,11 +226,11 @@ std::string minimiseInto(Session& session, const std::string& dir, const fuzz::P
 
 // Programs first..first+count-1, interpreted in one dispatch: each checked alone (its own expectations), the
 // case as strong as its worst program; the message names every program that did not pass and its replay.
-Result runFuzzVm(Session& session, uint64_t first, uint64_t count, Dialect d, Stage stage) {
+Result runFuzzVm(Session& session, uint64_t first, uint64_t count, Dialect d, VmForm f) {
   std::vector<fuzz::Program> programs;
   for (uint64_t seed = first; seed < first + count; ++seed) programs.push_back(fuzz::generate(seed));
   auto stats = std::make_shared<ErrorStats>();
-  const std::vector<Result> results = interpret(session, programs, d, *stats, stage);
+  const std::vector<Result> results = interpret(session, programs, d, *stats, f);
   const char* minimiseDir = std::getenv("SER_FUZZ_MINIMISE");
   auto sources = std::make_shared<SourceTally>();
   Status worst = Status::Pass;
@@ -230,10 +250,11 @@ Result runFuzzVm(Session& session, uint64_t first, uint64_t count, Dialect d, St
     failures += "; seed " + std::to_string(seed) + " " + std::string(statusName(r.status)) + " (replay: runner/run --fuzz " +
                 std::to_string(seed) + " --filter 'ser." + dialectName(d) + ".fuzz*')";
     if (minimiseDir && *minimiseDir && notPassing <= kMinimisedPerBatch)
-      failures += minimiseInto(session, minimiseDir, programs[i], d, stage, r.status);
+      failures += minimiseInto(session, minimiseDir, programs[i], d, f, r.status);
     failures += ": " + r.message;
   }
-  Result r{worst, std::to_string(count) + " interpreted programs in " + stageName(stage) + " (seeds " + std::to_string(first) + ".." +
+  Result r{worst, std::to_string(count) + " interpreted programs in " + stageName(f.stage) +
+                      (f.queries ? " with ray queries" : "") + " (seeds " + std::to_string(first) + ".." +
                       std::to_string(first + count - 1) + "), " + std::to_string(checks) + " checks: " +
                       (notPassing ? std::to_string(notPassing) + " did not pass" + failures : std::string("all pass"))};
   // Every seed that did not pass, last, so that runner/compare-runs can set two runs' apart (its three-way report).
@@ -275,14 +296,19 @@ std::vector<Case> fuzzVmFamily() {
   std::vector<Case> cases;
   const auto [first, count] = fuzzSeeds(kFuzzVmCiSeeds);
   for (Dialect d : {Dialect::Ext, Dialect::Nv})
-    for (const Stage stage : {Stage::Raygen, Stage::ClosestHit, Stage::Miss})
-      for (uint64_t start = first; start < first + count; start += kFuzzVmBatch) {
-        const uint64_t n = std::min(kFuzzVmBatch, first + count - start);
-        CaseParams params{.dialect = d, .family = "fuzz_vm", .seed = start, .check = "programs_" + std::to_string(n)};
-        if (stage != Stage::Raygen) params.stage = stage;  // ray generation's names stay as they were
-        cases.push_back({params, fuzzFeatures(true, d), nullptr, [d, stage] { return fuzzVmProgram(d, stage).shaders(); },
-                         [start, n, d, stage](Session& s) { return runFuzzVm(s, start, n, d, stage); }});
-      }
+    for (const bool queries : {false, true}) {
+      if (queries && d != Dialect::Ext) continue;
+      for (const Stage stage : {Stage::Raygen, Stage::ClosestHit, Stage::Miss})
+        for (uint64_t start = first; start < first + count; start += kFuzzVmBatch) {
+          const uint64_t n = std::min(kFuzzVmBatch, first + count - start);
+          const VmForm f{stage, queries};
+          CaseParams params{.dialect = d, .family = "fuzz_vm", .seed = start, .check = "programs_" + std::to_string(n)};
+          if (queries) params.variant = "from_query";
+          if (stage != Stage::Raygen) params.stage = stage;  // ray generation's names stay as they were
+          cases.push_back({params, fuzzVmFeatures(d, f), nullptr, [d, f] { return fuzzVmProgram(d, f).shaders(); },
+                           [start, n, d, f](Session& s) { return runFuzzVm(s, start, n, d, f); }});
+        }
+    }
   return cases;
 }
 
@@ -300,19 +326,26 @@ std::vector<Case> fuzzReplayFamily() {
   }
   std::vector<Case> cases;
   for (Dialect d : {Dialect::Ext, Dialect::Nv})
-    for (const bool compiled : {true, false}) {
-      CaseParams params{.dialect = d, .family = "fuzz_replay", .check = compiled ? "compiled" : "interpreted"};
+    for (const int form : {0, 1, 2}) {  // compiled, interpreted, interpreted with ray queries (EXT)
+      if (form == 2 && d != Dialect::Ext) continue;
+      const bool compiled = form == 0;
+      const VmForm f{Stage::Raygen, form == 2};
+      CaseParams params{.dialect = d, .family = "fuzz_replay",
+                        .check = compiled ? "compiled" : form == 2 ? "interpreted_from_query" : "interpreted"};
       const std::string replay = fuzz::replayCommand(file, d);
-      cases.push_back({params, fuzzFeatures(error.empty() ? program->skipsPrimitives || !compiled : false, d), nullptr,
-                       [program, d, compiled, error] {
+      const FeatureSet features = !error.empty() ? fuzzFeatures(false, d)
+                                  : compiled      ? fuzzFeatures(program->skipsPrimitives, d)
+                                                  : fuzzVmFeatures(d, f);
+      cases.push_back({params, features, nullptr,
+                       [program, d, compiled, f, error] {
                          if (!error.empty()) return std::vector<ShaderModule>{};
-                         return (compiled ? fuzzProgram(*program, d) : fuzzVmProgram(d)).shaders();
+                         return (compiled ? fuzzProgram(*program, d) : fuzzVmProgram(d, f)).shaders();
                        },
-                       [program, d, compiled, error, replay](Session& s) {
+                       [program, d, compiled, f, error, replay](Session& s) {
                          if (!error.empty()) return Result::error(error);
                          if (compiled) return runCompiled(s, *program, d, replay);
                          ErrorStats stats;
-                         Result r = interpret(s, {*program}, d, stats).front();
+                         Result r = interpret(s, {*program}, d, stats, f).front();
                          r.message = "interpreted (replay: " + replay + "): " + r.message;
                          return r;
                        }});

@@ -5,6 +5,7 @@
 // Every operand but a payload or attribute location (GLSL wants those constant) is read from the instruction;
 // the getter, reorder form, hint and condition numbers are those of framework/fuzz/program.h's enums. Outside
 // ray generation the encoder leaves no reorder (reorderThread and the fused forms are ray generation's alone).
+// QUERIES 1 (EXT only, a device with ray queries): record-from-query from a query; 0: from that ray's trace.
 #include "ser_dialect.glsl"
 #include "ray_input.glsl"
 #include "fuzz.h"
@@ -151,14 +152,14 @@ void runProgram() {
       if (hi.valid == 0u) {
         hoRecordEmpty(h[o]);
       } else {
-#if defined(SER_EXT)
+#if defined(SER_EXT) && defined(FUZZ_VM_QUERIES_1)
         // A query that confirms every candidate (its ray skips AABBs: triangles only), recorded naming a record.
         rayQueryEXT q;
         rayQueryInitializeEXT(q, tlas, r.flags, r.cullMask, r.origin, r.tMin, r.direction, r.tMax);
         while (rayQueryProceedEXT(q)) rayQueryConfirmIntersectionEXT(q);
         hoRecordFromQuery(h[o], q, hi.sbtRecordIndex, 0);
 #else
-        // NV has no queries: the trace of that ray (the record its hit names).
+        // NV has no queries (nor, QUERIES 0, the device: the EXT form is then that trace too): the trace of that ray.
         hoTraceRay(h[o], tlas, r.flags, r.cullMask, r.sbtOffset, r.sbtStride, r.missIndex, r.origin, r.tMin, r.direction, r.tMax, 2);
 #endif
       }

@@ -32,7 +32,7 @@ float asFloat(uint32_t w) { return std::bit_cast<float>(w); }
 struct Interpreter {
   const Program& p;
   Dialect d;
-  bool raygen;
+  bool raygen, queries;
   const std::vector<uint32_t>& out;
   Expectations& e;
   ErrorStats& stats;
@@ -334,8 +334,8 @@ struct Interpreter {
           o = Object{};
           break;
         }
-        trace(o, rayOf(slot));  // NV: that trace; EXT: the hit the query commits (its ray skips AABBs)
-        if (ext()) {
+        trace(o, rayOf(slot));  // NV (or no queries): that trace; EXT: the hit the query commits (its ray skips AABBs)
+        if (ext() && queries) {
           o.traced = false;
           o.fromQuery = true;
           o.record = in.sbtRecordIndex;
@@ -376,9 +376,9 @@ struct Interpreter {
 }  // namespace
 
 void checkProgram(const Program& p, Dialect d, const std::vector<uint32_t>& out, Expectations& e, ErrorStats& stats,
-                  bool raygen) {
+                  bool raygen, bool queries) {
   for (uint32_t lane = 0; lane < kFuzzLanes; ++lane) {
-    Interpreter in{p, d, raygen, out, e, stats};
+    Interpreter in{p, d, raygen, queries, out, e, stats};
     in.lane = lane;
     in.objects.assign(p.objects, Object{});
     for (uint32_t j = 0; j < 2; ++j)

@@ -15,7 +15,8 @@ namespace ser::fuzz {
 
 // `out` holds kFuzzLanes * p.wordsPerLane words as the program left them. raygen false: the program ran in a
 // closest-hit or miss shader, encoded without reorders (bytecode.h encode), its fused forms as their parts.
+// queries false: EXT's record-from-query ran as the trace of its ray (a device without ray queries), as NV's does.
 void checkProgram(const Program& p, Dialect d, const std::vector<uint32_t>& out, Expectations& e, ErrorStats& stats,
-                  bool raygen = true);
+                  bool raygen = true, bool queries = true);
 
 }  // namespace ser::fuzz
