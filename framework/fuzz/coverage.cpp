@@ -20,19 +20,6 @@ std::string hex(uint32_t v) {
   return b;
 }
 
-void forEachRay(const std::vector<Stmt>& body, uint32_t base, uint32_t stride, uint32_t iterations,
-                const std::function<void(const Stmt&, uint32_t)>& f) {
-  for (const Stmt& s : body) {
-    if (usesRay(s.op))
-      for (uint32_t i = 0; i < iterations; ++i) f(s, base + s.ray + i * stride);
-    if (s.op == Op::If) {
-      forEachRay(s.body, base, stride, iterations, f);
-      forEachRay(s.orElse, base, stride, iterations, f);
-    }
-    if (s.op == Op::Loop) forEachRay(s.body, base + s.ray, s.bodyRays, s.count, f);
-  }
-}
-
 const char* getterInstruction(Getter g) {
   switch (g) {
     case Getter::IsHit: return "OpHitObjectIsHit";

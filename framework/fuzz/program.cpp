@@ -175,7 +175,11 @@ struct Generator {
   }
 };
 
-// Calls f(statement, absolute ray slot) for every ray slot a trace-like statement uses, loops unrolled.
+
+Rng programRng(uint64_t seed) { return Rng(seed * 0x2545F4914F6CDD1Dull + 0x1234567); }
+
+}  // namespace
+
 void forEachRay(const std::vector<Stmt>& body, uint32_t base, uint32_t stride, uint32_t iterations,
                 const std::function<void(const Stmt&, uint32_t)>& f) {
   for (const Stmt& s : body) {
@@ -188,10 +192,6 @@ void forEachRay(const std::vector<Stmt>& body, uint32_t base, uint32_t stride, u
     if (s.op == Op::Loop) forEachRay(s.body, base + s.ray, s.bodyRays, s.count, f);
   }
 }
-
-Rng programRng(uint64_t seed) { return Rng(seed * 0x2545F4914F6CDD1Dull + 0x1234567); }
-
-}  // namespace
 
 bool skipsPrimitives(uint64_t seed) { return programRng(seed).percent(35); }
 

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -108,6 +109,10 @@ struct Program {
 };
 
 Program generate(uint64_t seed);
+// Calls f(statement, absolute ray slot) for every ray slot a statement of `body` uses (usesRay), loops unrolled:
+// `base` and `stride` place the enclosing loop's iterations, of which there are `iterations` (top level: 0, 0, 1).
+void forEachRay(const std::vector<Stmt>& body, uint32_t base, uint32_t stride, uint32_t iterations,
+                const std::function<void(const Stmt&, uint32_t)>& f);
 // generate(seed).skipsPrimitives, from the seed's first draw alone (what a case needs of the device).
 bool skipsPrimitives(uint64_t seed);
 // The statements of main() in `d` (shaders/fuzz.rgen's BODY): fused forms and set-index spelled as NV has them.
