@@ -47,6 +47,8 @@ JobRunner mutantRunner(const Discovery& d, const WorkerDevice& device, bool keep
       for (size_t c; in >> c;) {
         out << "case " << c << std::endl;
         const Result r = runCase(session, *d.cases[c]);
+        if (r.status == Status::CompatibilityWarning || r.status == Status::QualityWarning)
+          out << "warned " << c << "\t" << statusName(r.status) << ": " << firstLine(r.message) << std::endl;
         if (!isFailure(r.status)) continue;
         out << "killed " << c << "\t" << statusName(r.status) << ": " << firstLine(r.message) << std::endl;
         if (!keepGoing) break;
@@ -60,12 +62,19 @@ JobRunner mutantRunner(const Discovery& d, const WorkerDevice& device, bool keep
 void readOutcome(const JobEnd& end, const Discovery& d, Mutant& m) {
   m.killer.clear();
   m.message.clear();
+  m.warnedBy.clear();
+  m.warning.clear();
   size_t applied = 0;
   std::string running;
   std::istringstream lines(end.output);
   for (std::string line; std::getline(lines, line);) {
     if (line.rfind("case ", 0) == 0) running = d.cases[std::stoul(line.substr(5))]->name;
     if (line.rfind("applied ", 0) == 0) applied = std::stoul(line.substr(8));
+    if (line.rfind("warned ", 0) == 0 && m.warnedBy.empty()) {
+      const size_t tab = line.find('\t');
+      m.warnedBy = d.cases[std::stoul(line.substr(7, tab - 7))]->name;
+      m.warning = line.substr(tab + 1);
+    }
     if (line.rfind("killed ", 0) == 0 && m.killer.empty()) {
       const size_t tab = line.find('\t');
       m.killer = d.cases[std::stoul(line.substr(7, tab - 7))]->name;

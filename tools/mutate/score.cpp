@@ -85,6 +85,8 @@ RecordedRuns loadRuns(const std::vector<std::string>& paths) {
         if (it == allOperators().end()) throw std::runtime_error("unknown operator " + op);
         Mutant x{m.at("module"), &*it, m.at("site").get<size_t>(), m.at("outcome")};
         x.killer = m.value("killed_by", "");
+        x.warnedBy = m.value("warned_by", "");
+        x.warning = m.value("warning", "");
         x.message = m.value("message", "");
         x.function = m.value("function", "");
         x.what = m.value("what", "");
@@ -152,10 +154,17 @@ void printScores(std::ostream& out, const Scores& s, const Equivalents& equivale
     out << line;
   }
   if (!s.survivors.empty()) out << "survivors:\n";
+  size_t warned = 0, unexplainedWarned = 0;
   for (const Mutant* m : s.survivors) {
     const std::string why = equivalenceOf(*m, equivalent);
-    out << "  " << m->key() << (why.empty() ? "  (not explained)" : "  # " + why) << "\n";
+    out << "  " << m->key() << (why.empty() ? "  (not explained)" : "  # " + why)
+        << (m->warnedBy.empty() ? "" : "  [warned: " + m->warning.substr(0, m->warning.find(':')) + " by " + m->warnedBy + "]") << "\n";
+    warned += !m->warnedBy.empty();
+    unexplainedWarned += !m->warnedBy.empty() && why.empty();
   }
+  if (warned)
+    out << warned << " survivors were seen at a warning's strength (CompatibilityWarning or QualityWarning: a check "
+        << "whose source is D3D12, a reading or a quality, not counted as a kill), " << unexplainedWarned << " of them not explained\n";
   for (const std::string& f : s.findings) out << f << "\n";
 }
 
@@ -165,7 +174,8 @@ nlohmann::json scoresJson(const std::vector<Mutant>& mutants, const Scores& s, c
   for (const Mutant& m : mutants)
     j["mutants"].push_back({{"id", m.id()}, {"module", m.module}, {"family", m.op->family}, {"operator", m.op->name},
                             {"site", m.site}, {"function", m.function}, {"what", m.what}, {"outcome", m.outcome}, {"equivalent", equivalenceOf(m, equivalent)},
-                            {"killed_by", m.killer}, {"message", m.message}});
+                            {"killed_by", m.killer}, {"message", m.message}, {"warned_by", m.warnedBy},
+                            {"warning", m.warning}});
   for (const auto& [family, sc] : s.families)
     j["families"][family] = {{"killed", sc.killed}, {"survived", sc.survived}, {"equivalent", sc.equivalent},
                              {"not_exercised", sc.unexercised}, {"score", sc.percent()}};

@@ -21,6 +21,9 @@ struct Mutant {
   size_t site = 0;
   std::string outcome;          // killed, survived, not_exercised (no case compiled it), not_run (stopped)
   std::string killer, message;  // the case that killed it and the first line of its message
+  // A survivor some case judged at a warning's strength (CompatibilityWarning, QualityWarning: its source is D3D12,
+  // a reading or a quality, not a normative text), and that case's status and first line: seen, not a kill.
+  std::string warnedBy, warning;
   Tier killerTier = Tier::Full;  // the killer's tier: cases run smallest tier first
   std::string function, what;    // describeSite
   std::string id() const { return module + "|" + op->id() + "|" + std::to_string(site); }

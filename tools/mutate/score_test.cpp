@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <fstream>
 
 namespace ser::mutation {
@@ -62,6 +64,25 @@ TEST(Score, KilledSurvivedAndEquivalentsAside) {
   EXPECT_FALSE(s.explained);  // site 2 survives unexplained
   EXPECT_EQ(s.survivors.size(), 3u);
   EXPECT_TRUE(s.findings.empty());
+}
+
+// A survivor a case saw at a warning's strength stays a survivor (no kill), is marked in the list with the case
+// and its status, is counted in a line of its own, and keeps its mark through the JSON a rescore reads.
+TEST(Score, WarnedSurvivorsAreMarkedNotKilled) {
+  std::vector<Mutant> ms = {make(kPlain, 0, "killed", Tier::Smoke), make(kPlain, 1, "survived"), make(kPlain, 2, "survived")};
+  ms[1].warnedBy = "ser.nv.fuzz_vm.seed_1.programs_1000";
+  ms[1].warning = "CompatibilityWarning: 1000 interpreted programs";
+  const Equivalents none;
+  const Scores s = score(ms, none, Tier::Full);
+  EXPECT_EQ(s.total.killed, 1u);
+  EXPECT_EQ(s.total.survived, 2u);
+  std::ostringstream out;
+  printScores(out, s, none);
+  EXPECT_NE(out.str().find("[warned: CompatibilityWarning by ser.nv.fuzz_vm.seed_1.programs_1000]"), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("1 survivors were seen at a warning's strength"), std::string::npos) << out.str();
+  const nlohmann::json j = scoresJson(ms, s, none);
+  EXPECT_EQ(j["mutants"][1]["warned_by"], "ser.nv.fuzz_vm.seed_1.programs_1000");
+  EXPECT_EQ(j["mutants"][2]["warned_by"], "");
 }
 
 TEST(Score, KillsOfEquivalentMutantsAreFindings) {
