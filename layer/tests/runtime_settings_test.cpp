@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "runtime_fixture.h"
 
@@ -117,6 +118,50 @@ TEST_F(Settings, ModeFromVkLayerSettingsCreateInfo) {
     EXPECT_LE(s.maxRayDispatchInvocationCount, driver.maxRayDispatchInvocationCount);
     vkDestroyInstance(i, nullptr);
   }
+}
+
+// The indirect_hit_records setting (the selector of vkCmdTraceRaysIndirect2KHR traces: layer/DESIGN.md
+// "Indirect2"), from VkLayerSettingsCreateInfoEXT and from the environment: a count outside 1..2^23 is said (stderr)
+// and the default kept; a count inside is taken silently. The count's effect: runtime_indirect2_test.
+std::string instanceMessages(const uint32_t* records) {
+  VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+  app.apiVersion = VK_API_VERSION_1_3;
+  VkLayerSettingEXT setting{kLayer, "indirect_hit_records", VK_LAYER_SETTING_TYPE_UINT32_EXT, 1, records};
+  VkLayerSettingsCreateInfoEXT settings{VK_STRUCTURE_TYPE_LAYER_SETTINGS_CREATE_INFO_EXT, nullptr, 1, &setting};
+  VkInstanceCreateInfo ici{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO, records ? &settings : nullptr};
+  ici.pApplicationInfo = &app;
+  const char* layers[] = {kLayer};
+  const char* exts[] = {VK_EXT_LAYER_SETTINGS_EXTENSION_NAME};
+  ici.enabledLayerCount = 1;
+  ici.ppEnabledLayerNames = layers;
+  ici.enabledExtensionCount = records ? 1 : 0;
+  ici.ppEnabledExtensionNames = exts;
+  ::testing::internal::CaptureStderr();
+  VkInstance instance = VK_NULL_HANDLE;
+  const VkResult r = vkCreateInstance(&ici, nullptr, &instance);
+  if (instance) {
+    volkLoadInstance(instance);
+    vkDestroyInstance(instance, nullptr);
+  }
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(r, VK_SUCCESS);
+  return err;
+}
+
+TEST_F(Settings, IndirectHitRecordsOutsideItsRangeIsSaidAndTheDefaultKept) {
+  const std::string said = "setting indirect_hit_records: not a record count from 1 to 8388608, using 4096";
+  for (const uint32_t bad : {0u, (1u << 23) + 1}) {
+    SCOPED_TRACE(bad);
+    EXPECT_NE(instanceMessages(&bad).find(said), std::string::npos);
+  }
+  for (const uint32_t good : {1u, 64u, 1u << 23}) {
+    SCOPED_TRACE(good);
+    EXPECT_EQ(instanceMessages(&good).find("indirect_hit_records"), std::string::npos);
+  }
+  if (std::getenv("VK_SER_EMULATION_INDIRECT_HIT_RECORDS")) GTEST_SKIP() << "VK_SER_EMULATION_INDIRECT_HIT_RECORDS is set";
+  setenv("VK_SER_EMULATION_INDIRECT_HIT_RECORDS", "0", 1);
+  EXPECT_NE(instanceMessages(nullptr).find(said), std::string::npos) << "the environment's value is checked alike";
+  unsetenv("VK_SER_EMULATION_INDIRECT_HIT_RECORDS");
 }
 
 // vk_layer_settings.txt, found through VK_LAYER_SETTINGS_PATH as the validation layers find theirs.
