@@ -6,8 +6,8 @@
 // fixed shader in one dispatch, each checked as its compiled twin is; seeds kFuzzVmCiSeeds in batches of
 // kFuzzVmBatch. SER_FUZZ_SEEDS=FIRST[:COUNT] (runner/run --fuzz) replaces both ranges; SER_FUZZ_MINIMISE=DIR
 // (runner/run --fuzz-minimise) minimises each failing interpreted program into DIR (framework/fuzz/repro.h);
-// SER_FUZZ_REPLAY=FILE (runner/run --fuzz-replay) adds ser.<dialect>.fuzz_replay.{compiled,interpreted}, the
-// program of FILE both ways.
+// SER_FUZZ_REPLAY=FILE (runner/run --fuzz-replay) adds ser.<dialect>.fuzz_replay.{compiled,interpreted} and EXT's
+// interpreted_from_query, the program of FILE those ways.
 #include <cstdlib>
 #include <string>
 
@@ -22,6 +22,7 @@
 #include "framework/fuzz/program_text.h"
 #include "framework/fuzz/repro.h"
 #include "framework/fuzz/scene.h"
+#include "framework/fuzz/seeds.h"
 #include "framework/ser/probe.h"
 #include "shaders/fuzz.h"
 #include "shaders/fuzz_vm.h"
@@ -29,10 +30,8 @@
 namespace ser {
 namespace {
 
-// The seeds CI runs (runner/test: the full tier on lavapipe through the layer).
-constexpr uint64_t kFuzzCiFirst = 1, kFuzzCiSeeds = 5;
-// Interpreted: 2,000 programs a dialect in CI; 1,000 programs a dispatch (32,000 lanes).
-constexpr uint64_t kFuzzVmCiSeeds = 2000, kFuzzVmBatch = 1000;
+// Interpreted: 1,000 programs a dispatch (32,000 lanes). The seeds: framework/fuzz/seeds.h.
+constexpr uint64_t kFuzzVmBatch = 1000;
 // Failing programs of one batch that are minimised (each takes a few dozen dispatches of its candidates).
 constexpr uint64_t kMinimisedPerBatch = 3;
 // Seeds a batch's message lists (all of them, up to this many).
@@ -114,10 +113,10 @@ FeatureSet fuzzVmFeatures(Dialect d, VmForm f) {
   return s;
 }
 
-RayDispatch fuzzDispatch(RayProgram program, bool skips, Dialect d, Stage stage = Stage::Raygen) {
+RayDispatch fuzzDispatch(RayProgram program, FeatureSet features, Stage stage = Stage::Raygen) {
   const Scene& scene = fuzz::fuzzScene();
   RayDispatch x;
-  x.features = fuzzFeatures(skips, d);
+  x.features = std::move(features);
   x.program = std::move(program);
   x.scene = &scene;
   x.buffers = sceneInputs(scene);
@@ -135,7 +134,7 @@ Result judge(const fuzz::Program& p, Dialect d, const std::vector<uint32_t>& wor
 }
 
 Result runCompiled(Session& session, const fuzz::Program& p, Dialect d, const std::string& replay) {
-  RayDispatch x = fuzzDispatch(fuzzProgram(p, d), p.skipsPrimitives, d);
+  RayDispatch x = fuzzDispatch(fuzzProgram(p, d), fuzzFeatures(p.skipsPrimitives, d));
   x.buffers[0] = BufferSpec::input(1, p.rays);  // the lanes' rays in place of the scene's
   const size_t words = size_t(kFuzzLanes) * p.wordsPerLane;
   x.buffers.push_back(BufferSpec::output(5, words * 4, 0xA5));
@@ -181,8 +180,7 @@ std::vector<Result> interpret(Session& session, const std::vector<fuzz::Program>
     words += size_t(kFuzzLanes) * p.wordsPerLane;
     table.push_back(t);
   }
-  RayDispatch x = fuzzDispatch(fuzzVmProgram(d, f), true, d, stage);
-  x.features = fuzzVmFeatures(d, f);
+  RayDispatch x = fuzzDispatch(fuzzVmProgram(d, f), fuzzVmFeatures(d, f), stage);
   x.buffers[0] = BufferSpec::input(1, rays);
   x.buffers.push_back(BufferSpec::output(5, words * 4, 0xA5));
   x.buffers.push_back(BufferSpec::input(6, control));
@@ -265,22 +263,9 @@ Result runFuzzVm(Session& session, uint64_t first, uint64_t count, Dialect d, Vm
   return r;
 }
 
-// SER_FUZZ_SEEDS=FIRST[:COUNT] (COUNT 1 when left out); malformed: the CI range, and the case list says nothing
-// of it, so runner/run --fuzz checks the text before it sets it.
-std::pair<uint64_t, uint64_t> fuzzSeeds(uint64_t ciSeeds) {
-  const char* v = std::getenv("SER_FUZZ_SEEDS");
-  if (!v || !*v) return {kFuzzCiFirst, ciSeeds};
-  char* end = nullptr;
-  const uint64_t first = std::strtoull(v, &end, 10);
-  uint64_t count = 1;
-  if (*end == ':') count = std::strtoull(end + 1, &end, 10);
-  if (*end || count == 0) return {kFuzzCiFirst, ciSeeds};
-  return {first, count};
-}
-
 std::vector<Case> fuzzFamily() {
   std::vector<Case> cases;
-  const auto [first, count] = fuzzSeeds(kFuzzCiSeeds);
+  const auto [first, count] = fuzz::seedRange(fuzz::kCiCompiledSeeds);
   for (Dialect d : {Dialect::Ext, Dialect::Nv})
     for (uint64_t seed = first; seed < first + count; ++seed) {
       CaseParams params{.dialect = d, .family = "fuzz", .seed = seed};
@@ -294,7 +279,7 @@ std::vector<Case> fuzzFamily() {
 
 std::vector<Case> fuzzVmFamily() {
   std::vector<Case> cases;
-  const auto [first, count] = fuzzSeeds(kFuzzVmCiSeeds);
+  const auto [first, count] = fuzz::seedRange(fuzz::kCiInterpretedSeeds);
   for (Dialect d : {Dialect::Ext, Dialect::Nv})
     for (const bool queries : {false, true}) {
       if (queries && d != Dialect::Ext) continue;
@@ -313,7 +298,7 @@ std::vector<Case> fuzzVmFamily() {
 }
 
 // SER_FUZZ_REPLAY=FILE: its program compiled and interpreted, in both dialects. A file that cannot be read makes
-// cases that fail saying so (runner/run --fuzz-replay checks it first and exits 2).
+// cases that fail saying so (runner/run --fuzz-replay checks it first and exits 5).
 std::vector<Case> fuzzReplayFamily() {
   const char* file = std::getenv("SER_FUZZ_REPLAY");
   if (!file || !*file) return {};

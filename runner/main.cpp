@@ -36,6 +36,7 @@
 #include "framework/core/session.h"
 #include "framework/fuzz/coverage.h"
 #include "framework/fuzz/program_text.h"
+#include "framework/fuzz/seeds.h"
 #include "framework/vk/device.h"
 #include "framework/vk/instance.h"
 #include "framework/vk/validation.h"
@@ -281,13 +282,8 @@ int main(int argc, char** argv) {
     if (!app.count("--tier")) tier = "full";
   }
   if (fuzzCoverage) {
-    uint64_t first = 1, count = 2000;
-    if (!fuzzSeeds.empty()) {
-      const size_t colon = fuzzSeeds.find(':');
-      first = std::stoull(fuzzSeeds.substr(0, colon));
-      count = colon == std::string::npos ? 1 : std::stoull(fuzzSeeds.substr(colon + 1));
-    }
-    std::cout << ser::fuzz::coverageReport(first, count);
+    const auto range = ser::fuzz::seedRange(ser::fuzz::kCiInterpretedSeeds);  // --fuzz set SER_FUZZ_SEEDS above
+    std::cout << ser::fuzz::coverageReport(range.first, range.count);
     return ser::kExitOk;
   }
   if (!fuzzMinimise.empty()) {

@@ -49,6 +49,7 @@ struct Interpreter {
   uint32_t wordAt(const Space& sp, uint32_t rel) const { return sp.wordBase + rel + iteration * sp.wordStride; }
   uint32_t got(uint32_t w) const { return out[size_t(lane) * p.wordsPerLane + w]; }
   const Ray& rayOf(uint32_t slot) const { return p.rays[size_t(lane) * p.raysPerLane + slot]; }
+  const FuzzHitInput& hitOf(uint32_t slot) const { return p.hits[size_t(lane) * p.raysPerLane + slot]; }
   static std::string field(uint32_t w, const std::string& what) { return "word " + std::to_string(w) + " (" + what + ")"; }
 
   bool ext() const { return d == Dialect::Ext; }
@@ -306,7 +307,7 @@ struct Interpreter {
           }
           break;
         }
-        const FuzzHitInput& in = p.hits[size_t(lane) * p.raysPerLane + slot];
+        const FuzzHitInput& in = hitOf(slot);
         if (!in.valid) {
           o = Object{};
           break;
@@ -329,7 +330,7 @@ struct Interpreter {
       }
       case Op::RecordFromQuery: {
         const uint32_t slot = rayAt(sp, s.ray);
-        const FuzzHitInput& in = p.hits[size_t(lane) * p.raysPerLane + slot];
+        const FuzzHitInput& in = hitOf(slot);
         if (!in.valid) {  // no hit to record: the lane records an empty object
           o = Object{};
           break;

@@ -10,6 +10,7 @@
 #include "framework/fuzz/coverage.h"
 #include "framework/fuzz/program.h"
 #include "framework/fuzz/scene.h"
+#include "framework/fuzz/seeds.h"
 #include "framework/reference/trace.h"
 #include "shaders/fuzz.h"
 
@@ -40,6 +41,15 @@ TEST(Fuzz, SameSeedSameProgram) {
   EXPECT_NE(programHash(7), programHash(8));
   EXPECT_EQ(emitBody(generate(3), Dialect::Ext), emitBody(generate(3), Dialect::Ext));
   EXPECT_EQ(skipsPrimitives(5), generate(5).skipsPrimitives);
+}
+
+TEST(Fuzz, SeedRangesParseAsTheRunnerWritesThem) {
+  ASSERT_TRUE(parseSeedRange("7"));
+  EXPECT_EQ(parseSeedRange("7")->first, 7u);
+  EXPECT_EQ(parseSeedRange("7")->count, 1u);
+  EXPECT_EQ(parseSeedRange("3:10")->first, 3u);
+  EXPECT_EQ(parseSeedRange("3:10")->count, 10u);
+  for (const char* bad : {"", "x", "3:", ":4", "3:0", "3:4:5", "-1", "3 ", "3:1x"}) EXPECT_FALSE(parseSeedRange(bad)) << bad;
 }
 
 TEST(Fuzz, PinnedStream) {
