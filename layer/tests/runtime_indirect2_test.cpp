@@ -68,6 +68,8 @@ class Indirect2 : public RuntimeTest {
   // Ray i's record index in, nothing out.
   void resetOut(const std::vector<uint32_t>& records);
   void bindAll(VkCommandBuffer cb) const;
+  // A new command buffer, ended: bindAll, the Indirect2 trace of `indirect`, the host-read barrier.
+  void recordIndirect2(VkCommandBuffer* cb);
   // vkCmdUpdateBuffer of the command into `indirect`, then the barrier an application gives the indirect read.
   void writeCommand(VkCommandBuffer cb, const VkTraceRaysIndirectCommand2KHR& c) const;
 
@@ -161,6 +163,16 @@ void Indirect2::resetOut(const std::vector<uint32_t>& records) {
   }
 }
 
+void Indirect2::recordIndirect2(VkCommandBuffer* cb) {
+  ASSERT_EQ(allocateCommandBuffer(cb), VK_SUCCESS);
+  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  ASSERT_EQ(vkBeginCommandBuffer(*cb, &bi), VK_SUCCESS);
+  bindAll(*cb);
+  vkCmdTraceRaysIndirect2KHR(*cb, indirect.address);
+  hostReadBarrier(*cb);
+  ASSERT_EQ(vkEndCommandBuffer(*cb), VK_SUCCESS);
+}
+
 void Indirect2::bindAll(VkCommandBuffer cb) const {
   vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, pipeline);
   vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR, layout, 0, 1, &set, 0, nullptr);
@@ -236,14 +248,9 @@ TEST_F(Indirect2, RecordedOnceTheCommandIsReadAtEachExecution) {
   build(kHitRecords);
   ASSERT_FALSE(HasFatalFailure());
   const std::vector<uint32_t> records = {5, 0, 9, 0, 1, 0, 2, 0};
-  VkCommandBuffer cb;
-  ASSERT_EQ(allocateCommandBuffer(&cb), VK_SUCCESS);
-  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-  ASSERT_EQ(vkBeginCommandBuffer(cb, &bi), VK_SUCCESS);
-  bindAll(cb);
-  vkCmdTraceRaysIndirect2KHR(cb, indirect.address);
-  hostReadBarrier(cb);
-  ASSERT_EQ(vkEndCommandBuffer(cb), VK_SUCCESS);
+  VkCommandBuffer cb = VK_NULL_HANDLE;
+  recordIndirect2(&cb);
+  ASSERT_FALSE(HasFatalFailure());
   for (uint32_t k : {0u, 1u}) {
     SCOPED_TRACE("region " + std::to_string(k));
     // Host writes before the submit: visible to every device access of it.
@@ -330,14 +337,9 @@ TEST_F(Indirect2SmallSelector, AnExecuteBeyondTheSelectorIsReportedAtTheReset) {
   const VkTraceRaysIndirectCommand2KHR c = command(1, kRays);
   std::memcpy(indirect.mapped, &c, sizeof c);
   resetOut(records);
-  VkCommandBuffer cb;
-  ASSERT_EQ(allocateCommandBuffer(&cb), VK_SUCCESS);
-  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-  ASSERT_EQ(vkBeginCommandBuffer(cb, &bi), VK_SUCCESS);
-  bindAll(cb);
-  vkCmdTraceRaysIndirect2KHR(cb, indirect.address);
-  hostReadBarrier(cb);
-  ASSERT_EQ(vkEndCommandBuffer(cb), VK_SUCCESS);
+  VkCommandBuffer cb = VK_NULL_HANDLE;
+  recordIndirect2(&cb);
+  ASSERT_FALSE(HasFatalFailure());
   ASSERT_EQ(submitRecorded(cb), VK_SUCCESS);
   const std::vector<uint32_t> o = words(out, 3 * kRays);
   EXPECT_EQ(o[0], 0u) << "record 70 is beyond the selector: nothing ran";
@@ -374,14 +376,9 @@ TEST_F(Indirect2SmallSelector, ExecutesWithinTheSelectorAreNotReported) {
   const VkTraceRaysIndirectCommand2KHR c = command(0, kRays);
   std::memcpy(indirect.mapped, &c, sizeof c);
   resetOut({63, 0, 0, 0, 1, 0, 2, 0});
-  VkCommandBuffer cb;
-  ASSERT_EQ(allocateCommandBuffer(&cb), VK_SUCCESS);
-  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-  ASSERT_EQ(vkBeginCommandBuffer(cb, &bi), VK_SUCCESS);
-  bindAll(cb);
-  vkCmdTraceRaysIndirect2KHR(cb, indirect.address);
-  hostReadBarrier(cb);
-  ASSERT_EQ(vkEndCommandBuffer(cb), VK_SUCCESS);
+  VkCommandBuffer cb = VK_NULL_HANDLE;
+  recordIndirect2(&cb);
+  ASSERT_FALSE(HasFatalFailure());
   ASSERT_EQ(submitRecorded(cb), VK_SUCCESS);
   EXPECT_EQ(static_cast<const uint32_t*>(out.mapped)[0], 100063u) << "record 63, the selector's last, ran";
   vkFreeCommandBuffers(device, pool, 1, &cb);
